@@ -1,0 +1,13 @@
+# The core library: one algorithm per file under src/, public C99 headers under include/irb140/.
+file(GLOB IRB140_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c
+                                               ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(irb140 ${IRB140_LIB_SOURCES})
+add_library(irb140::irb140 ALIAS irb140)
+target_include_directories(irb140 PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_include_directories(irb140 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(irb140 PRIVATE Eigen3::Eigen PkgConfig::YAML m)
+target_compile_definitions(irb140 PRIVATE _POSIX_C_SOURCE=200809L)
+# The algorithms are small fixed-size loops: let the compiler unroll them.
+target_compile_options(irb140 PRIVATE -O3 -fno-math-errno)

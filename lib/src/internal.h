@@ -1,0 +1,94 @@
+/* Small fixed-size vector helpers shared by the algorithms (not part of the public API). */
+#ifndef IRB140_INTERNAL_H
+#define IRB140_INTERNAL_H
+
+#include <math.h>
+#include "irb140/irb140.h"
+
+#define IRB140_PI 3.14159265358979323846
+
+static inline void v3_cross(const double a[3], const double b[3], double c[3])
+{
+    double x = a[1] * b[2] - a[2] * b[1];
+    double y = a[2] * b[0] - a[0] * b[2];
+    double z = a[0] * b[1] - a[1] * b[0];
+    c[0] = x; c[1] = y; c[2] = z;
+}
+static inline double v3_dot(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+static inline void v3_copy(const double a[3], double b[3]) { b[0] = a[0]; b[1] = a[1]; b[2] = a[2]; }
+static inline void v3_zero(double a[3]) { a[0] = a[1] = a[2] = 0.0; }
+/* y = R x, y = Rᵀ x (R row-major) */
+static inline void m3_mul_v(const double R[9], const double x[3], double y[3])
+{
+    double a = R[0] * x[0] + R[1] * x[1] + R[2] * x[2];
+    double b = R[3] * x[0] + R[4] * x[1] + R[5] * x[2];
+    double c = R[6] * x[0] + R[7] * x[1] + R[8] * x[2];
+    y[0] = a; y[1] = b; y[2] = c;
+}
+static inline void m3t_mul_v(const double R[9], const double x[3], double y[3])
+{
+    double a = R[0] * x[0] + R[3] * x[1] + R[6] * x[2];
+    double b = R[1] * x[0] + R[4] * x[1] + R[7] * x[2];
+    double c = R[2] * x[0] + R[5] * x[1] + R[8] * x[2];
+    y[0] = a; y[1] = b; y[2] = c;
+}
+static inline void m3_mul(const double A[9], const double B[9], double C[9])
+{
+    double T[9];
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+            T[3 * r + c] = A[3 * r] * B[c] + A[3 * r + 1] * B[3 + c] + A[3 * r + 2] * B[6 + c];
+    for (int k = 0; k < 9; ++k) C[k] = T[k];
+}
+/* Symmetric 3x3 stored {xx,yy,zz,yz,xz,xy} times a vector. */
+static inline void sym3_mul_v(const double I[6], const double x[3], double y[3])
+{
+    double a = I[0] * x[0] + I[5] * x[1] + I[4] * x[2];
+    double b = I[5] * x[0] + I[1] * x[1] + I[3] * x[2];
+    double c = I[4] * x[0] + I[3] * x[1] + I[2] * x[2];
+    y[0] = a; y[1] = b; y[2] = c;
+}
+
+/* Rotation B_{i-1} <- B_i of joint i: Rx(α_{i-1})·Rz(θ_i), row-major. */
+static inline void joint_rotation(double ca, double sa, double ct, double st, double E[9])
+{
+    E[0] = ct;      E[1] = -st;     E[2] = 0.0;
+    E[3] = ca * st; E[4] = ca * ct; E[5] = -sa;
+    E[6] = sa * st; E[7] = sa * ct; E[8] = ca;
+}
+
+static inline int all_finite(const double *x, int n)
+{
+    for (int i = 0; i < n; ++i)
+        if (!isfinite(x[i])) return 0;
+    return 1;
+}
+
+/* Common argument check of the algorithms. */
+#define IRB140_CHECK_MODEL(model, data)                                                  \
+    do {                                                                                 \
+        if (!(model) || !(data) || !(model)->finalized) return IRB140_E_INVAL;           \
+    } while (0)
+
+/* Fill the joint rotations data->E[i] for configuration q. */
+void irb140_internal_joint_rotations(const irb140_model *model, irb140_data *data, const double *q);
+
+/*
+ * Velocity/acceleration forward pass in joint frames B_i: data->w, dw, a.
+ * a0 is the acceleration of the base origin (−g for gravity). qd/qdd may be NULL (zero).
+ * Requires irb140_internal_joint_rotations() first.
+ */
+void irb140_internal_forward_pass(const irb140_model *model, irb140_data *data, const double *qd,
+                                  const double *qdd, const double a0[3]);
+
+/* Set the error record. */
+void irb140_internal_set_error(irb140_error *err, int code, const char *key, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+#endif

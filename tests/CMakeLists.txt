@@ -1,0 +1,17 @@
+# Every tests/test_*.c is one CMocka program and one ctest test of the same name.
+file(GLOB IRB140_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+add_library(irb140_testutil STATIC testutil.c)
+target_link_libraries(irb140_testutil PUBLIC irb140 PkgConfig::CMOCKA m)
+target_include_directories(irb140_testutil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(irb140_testutil PUBLIC
+  _POSIX_C_SOURCE=200809L
+  IRB140_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+  IRB140_TESTDATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+foreach(src ${IRB140_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE irb140_testutil)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} TIMEOUT 300)
+endforeach()
+# Command-line tests of the tools are registered next to the tools (tools/CMakeLists.txt).

@@ -1,0 +1,50 @@
+/* Forward dynamics q̈ = M⁻¹(τ − C q̇ − G − F): CRBA, RNEA at q̈ = 0 for the bias, Cholesky solve. */
+#include "internal.h"
+
+/* In-place Cholesky M = L Lᵀ (lower triangle of L, row-major n×n). */
+static int cholesky(const double *M, double *L, int n)
+{
+    for (int j = 0; j < n; ++j) {
+        double s = M[j * n + j];
+        for (int k = 0; k < j; ++k) s -= L[j * n + k] * L[j * n + k];
+        if (!(s > 0.0)) return IRB140_E_NOT_POSDEF;
+        const double ljj = sqrt(s);
+        L[j * n + j] = ljj;
+        for (int i = j + 1; i < n; ++i) {
+            double t = M[i * n + j];
+            for (int k = 0; k < j; ++k) t -= L[i * n + k] * L[j * n + k];
+            L[i * n + j] = t / ljj;
+        }
+    }
+    return IRB140_OK;
+}
+
+int irb140_forward_dynamics(const irb140_model *m, irb140_data *data, const double *q,
+                            const double *qd, const double *tau, double *qdd)
+{
+    IRB140_CHECK_MODEL(m, data);
+    if (!q || !qd || !tau || !qdd) return IRB140_E_INVAL;
+    const int n = m->dof;
+    if (!all_finite(tau, n)) return IRB140_E_NONFINITE;
+    static const double zeros[IRB140_MAX_DOF] = {0};
+    double b[IRB140_MAX_DOF];
+    int rc = irb140_rnea(m, data, q, qd, zeros, b);
+    if (rc) return rc;
+    rc = irb140_crba(m, data, q, data->M);
+    if (rc) return rc;
+    rc = cholesky(data->M, data->L, n);
+    if (rc) return rc;
+    const double *L = data->L;
+    double y[IRB140_MAX_DOF];
+    for (int i = 0; i < n; ++i) {
+        double s = tau[i] - b[i];
+        for (int k = 0; k < i; ++k) s -= L[i * n + k] * y[k];
+        y[i] = s / L[i * n + i];
+    }
+    for (int i = n - 1; i >= 0; --i) {
+        double s = y[i];
+        for (int k = i + 1; k < n; ++k) s -= L[k * n + i] * qdd[k];
+        qdd[i] = s / L[i * n + i];
+    }
+    return IRB140_OK;
+}

@@ -32,6 +32,12 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 
 add_subdirectory(lib)
+# Later layers join when present: LCM types, the ODE plant, the real-time executive.
+foreach(part lcm_types plant_ode rt)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
 add_subdirectory(tools)
 if(IRB140_BUILD_TESTS)
   enable_testing()

@@ -31,7 +31,7 @@ test-asan: deps
 	ctest --test-dir $(BUILD_ASAN) --output-on-failure --no-tests=error -j $(JOBS)
 
 bench: build
-	$(BUILD)/bench/irb140-bench
+	@for b in $(BUILD)/bench/bench-*; do echo "== $$b"; $$b || exit 1; done
 
 clean:
 	rm -rf $(BUILD) $(BUILD_ASAN)

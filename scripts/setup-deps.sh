@@ -3,10 +3,9 @@
 # Usage: scripts/setup-deps.sh [--check]   (--check: list what is missing, install nothing)
 set -euo pipefail
 
-packages=(
-  build-essential cmake ninja-build pkg-config
-  libeigen3-dev libyaml-dev libcmocka-dev
-)
+# One list per part of the project: scripts/deps/*.txt, a package per line, # comments.
+here=$(cd "$(dirname "$0")" && pwd)
+mapfile -t packages < <(cat "$here"/deps/*.txt | sed 's/#.*//' | tr -s ' \t' '\n' | grep -v '^$' | sort -u)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,1 +1,7 @@
-# Command-line tools of the core library.
+# Command-line tools: every tools/<name>/ with a CMakeLists.txt is one tool.
+file(GLOB IRB140_TOOL_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${IRB140_TOOL_DIRS})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

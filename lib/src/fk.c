@@ -19,22 +19,21 @@ int irb140_fk(const irb140_model *m, irb140_data *data, const double *q, irb140_
         const double th = q[i] + l->theta_offset;
         const double ct = cos(th), st = sin(th);
         const double ca = m->derived.ca[i], sa = m->derived.sa[i];
-        /* A_i rotation and translation */
-        const double A[9] = {ct, -st * ca, st * sa, st, ct * ca, -ct * sa, 0.0, sa, ca};
-        const double t[3] = {l->a * ct, l->a * st, l->d};
         const double *R = F[i].R;
         double *Rn = F[i + 1].R;
+        /* R_{i+1} = R_i·Rz(θ)·Rx(α): columns x' = c x + s y, y'' = c_α(−s x + c y) + s_α z, ... */
         for (int r = 0; r < 3; ++r) {
-            const double r0 = R[3 * r], r1 = R[3 * r + 1], r2 = R[3 * r + 2];
-            Rn[3 * r] = r0 * A[0] + r1 * A[3];
-            Rn[3 * r + 1] = r0 * A[1] + r1 * A[4] + r2 * A[7];
-            Rn[3 * r + 2] = r0 * A[2] + r1 * A[5] + r2 * A[8];
-            F[i + 1].p[r] = F[i].p[r] + r0 * t[0] + r1 * t[1] + r2 * t[2];
+            const double x = R[3 * r], y = R[3 * r + 1], z = R[3 * r + 2];
+            const double yr = -st * x + ct * y;
+            Rn[3 * r] = ct * x + st * y;
+            Rn[3 * r + 1] = ca * yr + sa * z;
+            Rn[3 * r + 2] = -sa * yr + ca * z;
+            /* origin: p_i + d·z_i + a·x_{i+1} */
+            F[i + 1].p[r] = F[i].p[r] + l->d * z + l->a * Rn[3 * r];
         }
     }
-    data->tool.R[0] = F[n].R[0];
-    for (int k = 0; k < 9; ++k) data->tool.R[k] = F[n].R[k];
-    for (int r = 0; r < 3; ++r) data->tool.p[r] = F[n].p[r] + m->tool_length * F[n].R[3 * r + 2];
+    data->tool = F[n];
+    for (int r = 0; r < 3; ++r) data->tool.p[r] += m->tool_length * F[n].R[3 * r + 2];
     if (tool) *tool = data->tool;
     return IRB140_OK;
 }

@@ -16,8 +16,7 @@ int cmd_jacobian(const kin_options *opt, int argc, char **argv)
         fprintf(stderr, "irb140-kin: jacobian: %s\n", irb140_strerror(rc));
         return 1;
     }
-    kin_print_matrix("J (6xn, rows vx vy vz wx wy wz, columns joints, m/rad and 1)", J, 6, m.dof);
-    printf("J ");
-    kin_print_matrix("pose Jacobian (7xn, rows x y z a b c d)", Jp, 7, m.dof);
+    kin_print_matrix("J, rows vx vy vz wx wy wz [m/rad; 1]", J, 6, m.dof);
+    kin_print_matrix("Jp, rows x y z a b c d", Jp, 7, m.dof);
     return 0;
 }

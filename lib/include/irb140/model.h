@@ -119,7 +119,9 @@ int irb140_model_validate(const irb140_model *model, irb140_error *err);
 /**
  * Load a model from a YAML file (format: docs/model-file.md), validate and finalize it.
  * On any error `out` is left untouched and `err` names the file, line, key and reason.
- * Returns 0, IRB140_E_IO, IRB140_E_PARSE or IRB140_E_MODEL.
+ * Returns 0, IRB140_E_IO (cannot open/read), IRB140_E_PARSE (YAML syntax, missing or unknown
+ * key, wrong type, non-finite number), IRB140_E_MODEL (parsed but invalid: see
+ * irb140_model_validate()), IRB140_E_INVAL (NULL argument) or IRB140_E_NOMEM.
  */
 int irb140_model_load(const char *path, irb140_model *out, irb140_error *err);
 
@@ -129,7 +131,8 @@ int irb140_model_load_string(const char *text, unsigned long length, const char 
 
 /**
  * Write `model` to `path` in the same YAML format, with full double precision (a load of
- * the written file reproduces the model bit for bit). Returns 0 or IRB140_E_IO.
+ * the written file reproduces the model bit for bit). Returns 0, IRB140_E_IO (with the path
+ * and the system's reason in `err`) or IRB140_E_INVAL (NULL, dof outside 1..6).
  */
 int irb140_model_save(const irb140_model *model, const char *path, irb140_error *err);
 

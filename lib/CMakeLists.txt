@@ -11,3 +11,9 @@ target_link_libraries(irb140 PRIVATE Eigen3::Eigen PkgConfig::YAML m)
 target_compile_definitions(irb140 PRIVATE _POSIX_C_SOURCE=200809L)
 # The algorithms are small fixed-size loops: let the compiler unroll them.
 target_compile_options(irb140 PRIVATE -O3 -fno-math-errno)
+
+if(IRB140_BUILD_TESTS)
+  # Library code never prints: no object of the archive may reference stdout/stderr or printf.
+  add_test(NAME lib_never_prints
+    COMMAND sh -c "nm -u \"$1\" | grep -wE 'printf|puts|putchar|perror|stdout|stderr|vprintf' && exit 1 || exit 0" sh $<TARGET_FILE:irb140>)
+endif()

@@ -5,9 +5,8 @@
  * checked on its symbols by the lib_never_prints test (lib/CMakeLists.txt).
  */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
-#include <fcntl.h>
-#include <unistd.h>
 #include "testutil.h"
 
 #if defined(__SANITIZE_ADDRESS__)

@@ -1,0 +1,71 @@
+#include <stdio.h>
+#include <string.h>
+#include "lifecycle.h"
+
+#define ILLEGAL (-1)
+
+/* next state per [state][event]; ILLEGAL where the event is refused */
+static const int transition[5][LC_EV_COUNT] = {
+    /*                 CONFIGURED   ACTIVATE   DEACTIVATE   START      DONE       QSTOP          FAULT     RESET */
+    /* UNCONFIGURED */ {LC_INACTIVE, ILLEGAL,   ILLEGAL,     ILLEGAL,   ILLEGAL,   ILLEGAL,       LC_FAULT, ILLEGAL},
+    /* INACTIVE     */ {ILLEGAL,     LC_ACTIVE, ILLEGAL,     ILLEGAL,   ILLEGAL,   LC_QUICK_STOP, LC_FAULT, ILLEGAL},
+    /* ACTIVE       */ {ILLEGAL,     ILLEGAL,   LC_INACTIVE, LC_ACTIVE, LC_ACTIVE, LC_QUICK_STOP, LC_FAULT, ILLEGAL},
+    /* QUICK_STOP   */ {ILLEGAL,     ILLEGAL,   ILLEGAL,     ILLEGAL,   ILLEGAL,   LC_QUICK_STOP, LC_FAULT, LC_INACTIVE},
+    /* FAULT        */ {ILLEGAL,     ILLEGAL,   ILLEGAL,     ILLEGAL,   ILLEGAL,   ILLEGAL,       LC_FAULT, LC_INACTIVE},
+};
+
+static const char *const why_illegal[5] = {
+    "the executive is not configured yet",
+    "drives are disabled: activate first",
+    "already active",
+    "in quick stop: reset first",
+    "in FAULT: only reset leaves it",
+};
+
+void lifecycle_init(lifecycle *lc)
+{
+    memset(lc, 0, sizeof *lc);
+    lc->state = LC_UNCONFIGURED;
+}
+
+int lifecycle_apply(lifecycle *lc, lifecycle_event ev, const char *reason, const char **why)
+{
+    if ((int)ev < 0 || ev >= LC_EV_COUNT) {
+        if (why) *why = "unknown event";
+        return -1;
+    }
+    if (ev == LC_EV_START && lc->state == LC_ACTIVE && lc->running) {
+        if (why) *why = "a program is already running";
+        return -1;
+    }
+    if (ev == LC_EV_PROGRAM_DONE && !(lc->state == LC_ACTIVE && lc->running)) {
+        if (why) *why = "no program is running";
+        return -1;
+    }
+    const int next = transition[lc->state][ev];
+    if (next == ILLEGAL) {
+        if (why) *why = why_illegal[lc->state];
+        return -1;
+    }
+    if (ev == LC_EV_FAULT && lc->state == LC_FAULT) return 0; /* keep the first reason */
+    lc->state = (lifecycle_state)next;
+    lc->running = (ev == LC_EV_START);
+    if (next == LC_FAULT || next == LC_QUICK_STOP)
+        snprintf(lc->reason, sizeof lc->reason, "%s", reason ? reason : "");
+    else if (next == LC_INACTIVE)
+        lc->reason[0] = '\0';
+    return 0;
+}
+
+const char *lifecycle_state_name(lifecycle_state s)
+{
+    static const char *const names[] = {"UNCONFIGURED", "INACTIVE", "ACTIVE", "QUICK_STOP", "FAULT"};
+    return ((int)s >= 0 && s <= LC_FAULT) ? names[s] : "?";
+}
+
+const char *lifecycle_event_name(lifecycle_event e)
+{
+    static const char *const names[] = {"configured", "activate", "deactivate", "start",
+                                        "program done", "quick stop", "fault", "reset"};
+    return ((int)e >= 0 && e < LC_EV_COUNT) ? names[e] : "?";
+}

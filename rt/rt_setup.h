@@ -1,0 +1,29 @@
+/*
+ * Real-time setup of the executive's loop thread: SCHED_FIFO, mlockall, CPU affinity and a
+ * pre-faulted stack. Each step is tried; a refusal is reported back (never fatal) so that the
+ * program can print one warning naming what was refused and why.
+ */
+#ifndef IRB140_RT_SETUP_H
+#define IRB140_RT_SETUP_H
+
+typedef struct rt_setup_request {
+    int priority;      /* SCHED_FIFO priority 1..99; 0: leave the scheduler alone */
+    int cpu;           /* CPU to pin the calling thread to; < 0: no affinity      */
+    int lock_memory;   /* nonzero: mlockall(MCL_CURRENT | MCL_FUTURE)            */
+    long stack_bytes;  /* bytes of stack to touch now; 0: none                    */
+} rt_setup_request;
+
+typedef struct rt_setup_result {
+    int fifo_ok, fifo_errno;
+    int affinity_ok, affinity_errno;
+    int mlock_ok, mlock_errno;
+    int stack_ok;
+} rt_setup_result;
+
+/* Apply to the calling thread. Never fails; see the result. */
+void rt_setup_apply(const rt_setup_request *req, rt_setup_result *res);
+
+/* Write one "warning: ..." line per refused step to `out` (a FILE *). Returns how many. */
+int rt_setup_report(const rt_setup_request *req, const rt_setup_result *res, void *out);
+
+#endif

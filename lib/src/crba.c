@@ -18,6 +18,13 @@ int irb140_crba(const irb140_model *m, irb140_data *data, const double *q, doubl
     const int n = m->dof;
     if (!all_finite(q, n)) return IRB140_E_NONFINITE;
     irb140_internal_joint_rotations(m, data, q);
+    irb140_internal_crba(m, data, M);
+    return IRB140_OK;
+}
+
+void irb140_internal_crba(const irb140_model *m, irb140_data *data, double *M)
+{
+    const int n = m->dof;
     const irb140_model_derived *d = &m->derived;
 
     /* composite inertias, symmetric storage {xx,yy,zz,yz,xz,xy} in Ic_I[i][0..5] */
@@ -74,5 +81,4 @@ int irb140_crba(const irb140_model *m, irb140_data *data, const double *q, doubl
             data->Ic_m[j - 1] += mass;
         }
     }
-    return IRB140_OK;
 }

@@ -25,14 +25,15 @@ int irb140_forward_dynamics(const irb140_model *m, irb140_data *data, const doub
     IRB140_CHECK_MODEL(m, data);
     if (!q || !qd || !tau || !qdd) return IRB140_E_INVAL;
     const int n = m->dof;
-    if (!all_finite(tau, n)) return IRB140_E_NONFINITE;
+    if (!all_finite(q, n) || !all_finite(qd, n) || !all_finite(tau, n)) return IRB140_E_NONFINITE;
     static const double zeros[IRB140_MAX_DOF] = {0};
+    const double a0[3] = {-m->gravity[0], -m->gravity[1], -m->gravity[2]};
     double b[IRB140_MAX_DOF];
-    int rc = irb140_rnea(m, data, q, qd, zeros, b);
-    if (rc) return rc;
-    rc = irb140_crba(m, data, q, data->M);
-    if (rc) return rc;
-    rc = cholesky(data->M, data->L, n);
+    /* one set of joint rotations for both the bias b = C q̇ + G + F and M */
+    irb140_internal_joint_rotations(m, data, q);
+    irb140_internal_rnea(m, data, qd, zeros, a0, 0, 1, 0, b);
+    irb140_internal_crba(m, data, data->M);
+    int rc = cholesky(data->M, data->L, n);
     if (rc) return rc;
     const double *L = data->L;
     double y[IRB140_MAX_DOF];

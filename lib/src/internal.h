@@ -126,6 +126,17 @@ void irb140_internal_joint_rotations(const irb140_model *model, irb140_data *dat
 void irb140_internal_forward_pass(const irb140_model *model, irb140_data *data, const double *qd,
                                   const double *qdd, const double a0[3]);
 
+/*
+ * RNEA after irb140_internal_joint_rotations(): base acceleration a0 (−g), optional tool
+ * wrench, friction and armature switches. qd and qdd must be non-NULL.
+ */
+void irb140_internal_rnea(const irb140_model *model, irb140_data *data, const double *qd,
+                          const double *qdd, const double a0[3], const double *wrench,
+                          int friction, int armature, double *tau);
+
+/* CRBA after irb140_internal_joint_rotations(). */
+void irb140_internal_crba(const irb140_model *model, irb140_data *data, double *M);
+
 /* Set the error record. */
 void irb140_internal_set_error(irb140_error *err, int code, const char *key, const char *fmt, ...)
 #if defined(__GNUC__)

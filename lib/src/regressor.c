@@ -108,8 +108,8 @@ int irb140_regressor(const irb140_model *m, irb140_data *data, const double *q, 
                 if (j == 0) break;
                 const double r[3] = {d->parent_a[j], 0.0, d->parent_d[j]};
                 double fp[3], np[3], rxf[3];
-                m3_mul_v(data->E[j], fB, fp);
-                m3_mul_v(data->E[j], nB, np);
+                joint_rot_mul(data->E[j], fB, fp);
+                joint_rot_mul(data->E[j], nB, np);
                 v3_cross(r, fp, rxf);
                 for (int k = 0; k < 3; ++k) {
                     fB[k] = fp[k];

@@ -35,11 +35,11 @@ void irb140_internal_forward_pass(const irb140_model *m, irb140_data *data, cons
         v3_cross(wp, r, u);
         v3_cross(wp, u, acc);
         for (int k = 0; k < 3; ++k) acc[k] += ap[k] + t[k];
-        m3t_mul_v(E, acc, data->a[i]);
+        joint_rot_tmul(E, acc, data->a[i]);
 
         double w_in[3], dw_in[3];
-        m3t_mul_v(E, wp, w_in);
-        m3t_mul_v(E, dwp, dw_in);
+        joint_rot_tmul(E, wp, w_in);
+        joint_rot_tmul(E, dwp, dw_in);
         const double qdi = qd ? qd[i] : 0.0;
         const double qddi = qdd ? qdd[i] : 0.0;
         double *w = data->w[i], *dw = data->dw[i];
@@ -115,11 +115,20 @@ int irb140_rnea_ext(const irb140_model *m, irb140_data *data, const double *q, c
         if (opt->wrench && !all_finite(opt->wrench, 6)) return IRB140_E_NONFINITE;
     }
     const double a0[3] = {-g[0], -g[1], -g[2]};
-
     irb140_internal_joint_rotations(m, data, q);
+    irb140_internal_rnea(m, data, qd, qdd, a0, opt ? opt->wrench : 0, !(opt && opt->no_friction),
+                         !(opt && opt->no_armature), tau);
+    return IRB140_OK;
+}
+
+void irb140_internal_rnea(const irb140_model *m, irb140_data *data, const double *qd,
+                          const double *qdd, const double a0[3], const double *wrench,
+                          int friction, int armature, double *tau)
+{
+    const int n = m->dof;
     irb140_internal_forward_pass(m, data, qd, qdd, a0);
     for (int i = 0; i < n; ++i) body_wrench(m, data, i);
-    if (opt && opt->wrench) apply_tool_wrench(m, data, opt->wrench);
+    if (wrench) apply_tool_wrench(m, data, wrench);
 
     const irb140_model_derived *d = &m->derived;
     for (int i = n - 1; i >= 0; --i) {
@@ -127,8 +136,8 @@ int irb140_rnea_ext(const irb140_model *m, irb140_data *data, const double *q, c
         if (i > 0) {
             const double r[3] = {d->parent_a[i], 0.0, d->parent_d[i]};
             double fp[3], np[3], rxf[3];
-            m3_mul_v(data->E[i], data->f[i], fp);
-            m3_mul_v(data->E[i], data->n[i], np);
+            joint_rot_mul(data->E[i], data->f[i], fp);
+            joint_rot_mul(data->E[i], data->n[i], np);
             v3_cross(r, fp, rxf);
             for (int k = 0; k < 3; ++k) {
                 data->f[i - 1][k] += fp[k];
@@ -136,14 +145,11 @@ int irb140_rnea_ext(const irb140_model *m, irb140_data *data, const double *q, c
             }
         }
     }
-    const int friction = !(opt && opt->no_friction);
-    const int armature = !(opt && opt->no_armature);
     for (int i = 0; i < n; ++i) {
         const irb140_link *l = &m->link[i];
         if (armature) tau[i] += l->armature * qdd[i];
         if (friction) tau[i] += l->viscous * qd[i] + l->coulomb * ((qd[i] > 0.0) - (qd[i] < 0.0));
     }
-    return IRB140_OK;
 }
 
 int irb140_rnea(const irb140_model *m, irb140_data *data, const double *q, const double *qd,

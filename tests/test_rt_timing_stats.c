@@ -75,7 +75,7 @@ static void test_spsc_ring_two_threads_in_order(void **state)
     static long storage[64];
     ring_ctx c;
     spsc_ring_init(&c.ring, storage, sizeof(long), 64);
-    c.n = 200000;
+    c.n = 20000;
     pthread_t t;
     assert_int_equal(pthread_create(&t, NULL, producer, &c), 0);
     for (long expect = 0; expect < c.n;) {

@@ -11,7 +11,7 @@ const char *irb140_strerror(int code)
     case IRB140_E_INVAL: return "invalid argument";
     case IRB140_E_NONFINITE: return "non-finite (NaN or Inf) input";
     case IRB140_E_UNREACHABLE: return "pose out of reach";
-    case IRB140_E_JOINT_LIMIT: return "no solution inside the joint limits";
+    case IRB140_E_JOINT_LIMIT: return "joint limit violated";
     case IRB140_E_SINGULAR: return "singular configuration";
     case IRB140_E_IO: return "file could not be opened, read or written";
     case IRB140_E_PARSE: return "file is not well-formed";

@@ -19,7 +19,7 @@ enum irb140_status {
     IRB140_E_INVAL = -1,        /**< invalid argument (NULL, size, range)      */
     IRB140_E_NONFINITE = -2,    /**< a NaN or Inf in an input                  */
     IRB140_E_UNREACHABLE = -3,  /**< pose outside the workspace                */
-    IRB140_E_JOINT_LIMIT = -4,  /**< solutions exist, none inside joint limits */
+    IRB140_E_JOINT_LIMIT = -4,  /**< a joint limit is violated (IK: no solution inside them) */
     IRB140_E_SINGULAR = -5,     /**< singular configuration, no unique answer  */
     IRB140_E_IO = -6,           /**< file could not be opened or read          */
     IRB140_E_PARSE = -7,        /**< file is not well-formed                   */

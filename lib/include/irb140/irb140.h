@@ -7,4 +7,8 @@
 #include "irb140/kinematics.h"
 #include "irb140/ik.h"
 #include "irb140/dynamics.h"
+#include "irb140/trajectory.h"
+#include "irb140/program.h"
+#include "irb140/controller.h"
+#include "irb140/simulation.h"
 #endif

@@ -1,0 +1,55 @@
+# The ODE plant daemon irb140-plant and its tests (docs/plant.md).
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+
+add_library(irb140_plant_core STATIC plant_arm.c plant_drives.c plant_sim.c)
+target_link_libraries(irb140_plant_core PUBLIC irb140 PkgConfig::ODE m)
+target_include_directories(irb140_plant_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(irb140_plant_core PUBLIC _POSIX_C_SOURCE=200809L)
+
+add_executable(irb140-plant plant_main.c)
+target_link_libraries(irb140-plant PRIVATE irb140_plant_core)
+target_compile_definitions(irb140-plant PRIVATE
+  PLANT_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/irb140.yaml"
+  PLANT_DEFAULT_DRIVES="${PROJECT_SOURCE_DIR}/models/irb140-drives.yaml")
+
+if(IRB140_BUILD_TESTS)
+  pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+  # In-process cross-checks of the ODE plant against the library's dynamics.
+  add_executable(test_plant_dynamics test_plant_dynamics.c)
+  target_link_libraries(test_plant_dynamics PRIVATE irb140_plant_core PkgConfig::CMOCKA)
+  target_compile_definitions(test_plant_dynamics PRIVATE
+    IRB140_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+  add_test(NAME test_plant_dynamics COMMAND test_plant_dynamics)
+  set_tests_properties(test_plant_dynamics PROPERTIES TIMEOUT 600)
+
+  # A scripted fake controller drives the plant over the user-space bus; one port per test.
+  add_executable(irb140-fake-controller fake_controller.c)
+  target_link_libraries(irb140-fake-controller PRIVATE irb140 m)
+  set(models ${PROJECT_SOURCE_DIR}/models)
+  foreach(scenario lockstep realtime)
+    if(scenario STREQUAL "lockstep")
+      set(port 47301)
+    else()
+      set(port 47302)
+    endif()
+    add_test(NAME plant_${scenario}
+      COMMAND irb140-fake-controller --scenario ${scenario} --plant $<TARGET_FILE:irb140-plant>
+              --bus udp://239.255.40.1:${port} --model ${models}/irb140.yaml
+              --drives ${models}/irb140-drives.yaml --truth plant_${scenario}_truth.txt)
+    set_tests_properties(plant_${scenario} PROPERTIES TIMEOUT 120
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  endforeach()
+endif()
+
+if(IRB140_BUILD_TESTS)
+  # DBC check: frames from the library's encoders decoded by cantools (PyPI) in a venv.
+  add_executable(irb140-dbc-dump ${PROJECT_SOURCE_DIR}/tests/dbc/dump_frames.c)
+  target_link_libraries(irb140-dbc-dump PRIVATE irb140)
+  set(IRB140_VENV ${PROJECT_BINARY_DIR}/venv)
+  add_test(NAME setup_venv COMMAND ${PROJECT_SOURCE_DIR}/scripts/setup-venv.sh ${IRB140_VENV})
+  set_tests_properties(setup_venv PROPERTIES FIXTURES_SETUP python_venv TIMEOUT 600)
+  add_test(NAME dbc_cantools
+    COMMAND ${IRB140_VENV}/bin/python ${PROJECT_SOURCE_DIR}/tests/dbc/test_dbc.py
+            --dump $<TARGET_FILE:irb140-dbc-dump> --dbc ${PROJECT_SOURCE_DIR}/tools/dbc/irb140.dbc)
+  set_tests_properties(dbc_cantools PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 120)
+endif()

@@ -1,0 +1,104 @@
+/*
+ * Simulated drives. Per inner step and joint: the current loop advances toward the latched
+ * command (zero unless OPERATION ENABLED), the motor torque is N·k_t·i, friction F(q̇) is
+ * subtracted. The reflected rotor inertia A = N²·J_r (the model's diagonal armature,
+ * (M + A)·q̈ = τ − h) is applied by the arm's hinge motor implicitly (plant_arm_armature();
+ * an explicit −A·q̈ from the previous step is unstable where A ≫ the link's own inertia, as
+ * on the wrist). Brakes: the same hinge motor with target velocity 0 and 3·tau_max of
+ * holding torque, engaged in every state but OPERATION ENABLED.
+ */
+#include <math.h>
+#include <string.h>
+#include "plant_drives.h"
+
+void plant_drives_init(plant_drives *d, const irb140_model *model,
+                       const irb140_drive_profile *profile, unsigned long long seed)
+{
+    memset(d, 0, sizeof *d);
+    d->dof = model->dof;
+    d->profile = *profile;
+    d->model = model;
+    for (int i = 0; i < d->dof; ++i) {
+        irb140_drive_sm_init(&d->sm[i]);
+        irb140_drive_sm_boot(&d->sm[i]);
+        irb140_drive_state_init(&d->dv[i], seed * 7919ull + (unsigned long long)i);
+        d->brake[i] = 1;
+        d->brake_torque[i] = 3.0 * model->link[i].tau_max;
+        d->armature[i] = irb140_drive_armature(&profile->joint[i]);
+        if (d->armature[i] > 0) d->use_armature = 1;
+    }
+}
+
+uint16_t plant_drives_command(plant_drives *d, int i, const irb140_drive_command *cmd)
+{
+    irb140_drive_sm_control(&d->sm[i], cmd->controlword); /* illegal commands: state kept */
+    const irb140_drive_params *p = &d->profile.joint[i];
+    if (p->current_limit > 0 && fabs(cmd->current) > 2.0 * p->current_limit &&
+        irb140_drive_sm_torque_enabled(&d->sm[i])) {
+        plant_drives_fault(d, i, IRB140_EMCY_OVER_CURRENT);
+        return IRB140_EMCY_OVER_CURRENT;
+    }
+    d->i_cmd[i] = cmd->current;
+    plant_drives_update(d);
+    return 0;
+}
+
+void plant_drives_fault(plant_drives *d, int i, uint16_t code)
+{
+    for (int k = 0; k < d->dof; ++k)
+        if (i < 0 || k == i) {
+            irb140_drive_sm_fault(&d->sm[k], code);
+            d->brake[k] = 1;
+            d->i_cmd[k] = 0;
+        }
+}
+
+void plant_drives_update(plant_drives *d)
+{
+    for (int k = 0; k < d->dof; ++k) {
+        irb140_drive_sm_fault_reaction_done(&d->sm[k]); /* brake engaged: reaction complete */
+        d->brake[k] = !irb140_drive_sm_torque_enabled(&d->sm[k]);
+    }
+}
+
+void plant_drives_torques(plant_drives *d, const double *q, const double *qd, double dt, double *tau)
+{
+    int any_brake = 0;
+    for (int i = 0; i < d->dof; ++i) {
+        const irb140_drive_params *p = &d->profile.joint[i];
+        const double cmd = irb140_drive_sm_torque_enabled(&d->sm[i]) ? d->i_cmd[i] : 0.0;
+        irb140_drive_current_step(p, &d->dv[i], cmd, dt);
+        d->over_limit[i] |= d->dv[i].limited;
+        d->tau_motor[i] = irb140_drive_torque_of_current(p, d->dv[i].current);
+        d->friction[i] = irb140_drive_friction(p, qd[i]);
+        tau[i] = d->tau_motor[i] - d->friction[i];
+        any_brake |= d->brake[i];
+    }
+    (void)any_brake;
+    memcpy(d->tau_applied, tau, sizeof(double) * (size_t)d->dof);
+}
+
+int plant_drives_feedback(plant_drives *d, int i, double q, double qd, uint8_t counter,
+                          irb140_drive_feedback *fb)
+{
+    const irb140_drive_params *p = &d->profile.joint[i];
+    memset(fb, 0, sizeof *fb);
+    if (irb140_drive_encoder_of_position(p, q, &fb->position)) return IRB140_E_RANGE;
+    if (irb140_drive_encoder_of_velocity(p, qd, &fb->velocity)) return IRB140_E_RANGE;
+    double meas = irb140_drive_current_measured(p, &d->dv[i]);
+    if (fabs(meas) > IRB140_CURRENT_MAX) meas = copysign(IRB140_CURRENT_MAX, meas); /* sensor saturates */
+    fb->current = meas;
+    fb->sync_counter = counter;
+    uint16_t sw = irb140_drive_sm_statusword(&d->sm[i]) | IRB140_SW_REMOTE;
+    if (d->brake[i]) sw |= IRB140_SW_BRAKE;
+    if (d->over_limit[i]) sw |= IRB140_SW_INTERNAL_LIMIT;
+    if (d->sm[i].fault_code == IRB140_EMCY_SYNC_LOST) sw |= IRB140_SW_SYNC_LOST;
+    fb->statusword = sw;
+    if (d->sm[i].fault_code) {
+        fb->error_register = IRB140_ER_GENERIC;
+        if (d->sm[i].fault_code == IRB140_EMCY_OVER_CURRENT) fb->error_register |= IRB140_ER_CURRENT;
+        if (d->sm[i].fault_code == IRB140_EMCY_SYNC_LOST) fb->error_register |= IRB140_ER_COMMUNICATION;
+    }
+    d->over_limit[i] = 0;
+    return 0;
+}

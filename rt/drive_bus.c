@@ -1,0 +1,182 @@
+#define _GNU_SOURCE
+#include <math.h>
+#include <string.h>
+#include <time.h>
+#include "drive_bus.h"
+
+int64_t drive_bus_now_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
+}
+
+int drive_bus_open(drive_bus *db, const char *spec, const irb140_drive_profile *profile)
+{
+    memset(db, 0, sizeof *db);
+    db->profile = profile;
+    db->dof = profile->dof;
+    irb140_can_options opt;
+    memset(&opt, 0, sizeof opt);
+    opt.fd_frames = 1;
+    int rc = irb140_can_open(&db->bus, spec, &opt);
+    if (rc) return rc;
+    irb140_can_filter filters[4];
+    int n = irb140_drive_filters_executive(filters);
+    rc = irb140_can_set_filters(db->bus, filters, n);
+    if (!rc) rc = irb140_can_set_error_mask(db->bus, IRB140_CAN_ERR_DEFAULT_MASK);
+    if (rc) {
+        irb140_can_close(db->bus);
+        db->bus = NULL;
+    }
+    return rc;
+}
+
+void drive_bus_close(drive_bus *db)
+{
+    irb140_can_close(db->bus);
+    db->bus = NULL;
+}
+
+static void take_feedback(drive_bus *db, int node, const irb140_drive_feedback *fb)
+{
+    drive_bus_joint *j = &db->joint[node - 1];
+    const irb140_drive_params *p = &db->profile->joint[node - 1];
+    j->q = irb140_drive_position_of_encoder(p, fb->position);
+    j->qd = irb140_drive_velocity_of_encoder(p, fb->velocity);
+    j->current = fb->current;
+    j->torque = irb140_drive_torque_of_current(p, fb->current);
+    j->statusword = fb->statusword;
+    j->error_register = fb->error_register;
+    j->fresh = 1;
+    j->ever = 1;
+}
+
+/* Dispatch one received frame. */
+static void handle_frame(drive_bus *db, const irb140_can_frame *f)
+{
+    if (f->id & IRB140_CAN_ERR_FLAG) {
+        irb140_can_error_info info;
+        db->count.error_frames++;
+        if (irb140_can_error_decode(f, &info) == 0 && info.bus_off) db->count.bus_off = 1;
+        return;
+    }
+    const char *reason = NULL;
+    int node = 0;
+    if (irb140_drive_node_of(f->id, IRB140_COB_FEEDBACK)) {
+        irb140_drive_feedback fb;
+        if (irb140_drive_decode_feedback(f, &node, &fb, &reason) != 0) {
+            db->count.frames_bad++;
+            db->last_decode_error = reason;
+            return;
+        }
+        if (node > db->dof) {
+            db->count.frames_unknown++;
+            return;
+        }
+        if (fb.sync_counter != db->counter) {
+            db->count.frames_late++;
+            return;
+        }
+        take_feedback(db, node, &fb);
+    } else if (irb140_drive_node_of(f->id, IRB140_COB_EMCY)) {
+        irb140_drive_emcy e;
+        if (irb140_drive_decode_emcy(f, &node, &e, &reason) != 0) {
+            db->count.frames_bad++;
+            db->last_decode_error = reason;
+            return;
+        }
+        if (node <= db->dof) {
+            db->joint[node - 1].emcy_code = e.code;
+            db->joint[node - 1].emcy_new = e.code != IRB140_EMCY_NO_ERROR;
+        }
+    } else if (irb140_drive_node_of(f->id, IRB140_COB_HEARTBEAT)) {
+        uint8_t state;
+        if (irb140_drive_decode_heartbeat(f, &node, &state, &reason) != 0) {
+            db->count.frames_bad++;
+            db->last_decode_error = reason;
+            return;
+        }
+        if (node <= db->dof) db->joint[node - 1].nmt_state = state;
+    } else {
+        db->count.frames_unknown++;
+    }
+}
+
+static int all_fresh(const drive_bus *db)
+{
+    for (int i = 0; i < db->dof; ++i)
+        if (!db->joint[i].fresh) return 0;
+    return 1;
+}
+
+int drive_bus_exchange(drive_bus *db, int64_t deadline_ns, int64_t *io_ns)
+{
+    db->counter++;
+    db->count.cycles++;
+    for (int i = 0; i < db->dof; ++i) {
+        db->joint[i].fresh = 0;
+        db->joint[i].emcy_new = 0;
+    }
+    irb140_can_frame sync;
+    irb140_drive_encode_sync(db->counter, &sync);
+    const int64_t t0 = drive_bus_now_ns();
+    int rc = irb140_can_send(db->bus, &sync);
+    if (rc) {
+        db->count.send_errors++;
+        return rc;
+    }
+    int64_t last = t0;
+    irb140_can_frame frames[IRB140_CAN_MAX_BATCH];
+    while (!all_fresh(db)) {
+        const int64_t now = drive_bus_now_ns();
+        if (now >= deadline_ns) break;
+        long timeout_us = (long)((deadline_ns - now + 999) / 1000);
+        int got = irb140_can_receive_batch(db->bus, frames, IRB140_CAN_MAX_BATCH, timeout_us);
+        if (got == IRB140_E_TIMEOUT || got == IRB140_E_AGAIN) break;
+        if (got < 0) break; /* EINTR or a socket error: the missing drives are counted below */
+        for (int k = 0; k < got; ++k) handle_frame(db, &frames[k]);
+        last = drive_bus_now_ns();
+    }
+    /* frames already queued (EMCY, heartbeats) without waiting */
+    for (;;) {
+        int got = irb140_can_receive_batch(db->bus, frames, IRB140_CAN_MAX_BATCH, 0);
+        if (got <= 0) break;
+        for (int k = 0; k < got; ++k) handle_frame(db, &frames[k]);
+    }
+    int fresh = 0;
+    for (int i = 0; i < db->dof; ++i) {
+        drive_bus_joint *j = &db->joint[i];
+        if (j->fresh) {
+            j->missing = 0;
+            ++fresh;
+        } else {
+            j->missing++;
+            db->count.frames_lost++;
+        }
+    }
+    if (io_ns) *io_ns = (fresh == db->dof ? last : drive_bus_now_ns()) - t0;
+    return fresh;
+}
+
+int drive_bus_command(drive_bus *db, const uint16_t controlword[], const double tau[])
+{
+    int result = 0;
+    for (int i = 0; i < db->dof; ++i) {
+        irb140_drive_command cmd;
+        cmd.controlword = controlword[i];
+        cmd.sync_counter = db->counter;
+        cmd.current = irb140_drive_current_of_torque(&db->profile->joint[i], tau[i]);
+        irb140_can_frame f;
+        const char *reason = NULL;
+        if (irb140_drive_encode_command(i + 1, &cmd, &f, &reason) != 0) {
+            /* never send what cannot be represented: stop this drive instead */
+            cmd.controlword = IRB140_CW_CMD_QUICK_STOP;
+            cmd.current = 0.0;
+            irb140_drive_encode_command(i + 1, &cmd, &f, &reason);
+            result = IRB140_E_RANGE;
+        }
+        if (irb140_can_send(db->bus, &f) != 0) db->count.send_errors++;
+    }
+    return result;
+}

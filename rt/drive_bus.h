@@ -1,0 +1,77 @@
+/*
+ * The executive's side of the drive protocol: one cycle's SYNC, the collection of the six
+ * feedback frames with a deadline, conversion to SI with the drive profile, and the six
+ * command frames. Allocation-free after drive_bus_open(); every call is real-time safe.
+ *
+ * Stale-data policy: a drive whose feedback for this cycle's SYNC counter has not arrived
+ * by the deadline keeps its previous value (fresh = 0) and its missing counter grows; the
+ * executive faults when a counter reaches its threshold. Feedback for an older counter is
+ * counted as late and dropped, never used.
+ */
+#ifndef IRB140_DRIVE_BUS_H
+#define IRB140_DRIVE_BUS_H
+
+#include <stdint.h>
+#include "irb140/can.h"
+#include "irb140/drive.h"
+#include "irb140/drive_protocol.h"
+
+typedef struct drive_bus_joint {
+    /* latest feedback, SI */
+    double q, qd;          /* rad, rad/s (joint side) */
+    double current;        /* A, measured */
+    double torque;         /* N·m, N·k_t·current */
+    uint16_t statusword;
+    uint8_t error_register;
+    int fresh;             /* this cycle's feedback arrived */
+    int ever;              /* any feedback arrived since open */
+    int missing;           /* consecutive cycles without fresh feedback */
+    /* emergencies */
+    uint16_t emcy_code;    /* last EMCY code (0: none since reset) */
+    int emcy_new;          /* an EMCY arrived this cycle */
+    uint8_t nmt_state;     /* last heartbeat */
+} drive_bus_joint;
+
+typedef struct drive_bus_counters {
+    uint64_t cycles;
+    uint64_t frames_lost;       /* feedback frames missing at the deadline */
+    uint64_t frames_late;       /* feedback frames for an earlier SYNC     */
+    uint64_t frames_bad;        /* frames that failed to decode            */
+    uint64_t frames_unknown;    /* frames of an id the protocol does not use */
+    uint64_t error_frames;      /* CAN error frames                        */
+    uint64_t send_errors;       /* failed sends                            */
+    int bus_off;                /* an error frame said bus-off             */
+} drive_bus_counters;
+
+typedef struct drive_bus {
+    irb140_can_bus *bus;
+    const irb140_drive_profile *profile;
+    int dof;
+    uint8_t counter;            /* SYNC counter of the current cycle */
+    drive_bus_joint joint[IRB140_DRIVES];
+    drive_bus_counters count;
+    const char *last_decode_error; /* static reason of the last bad frame */
+} drive_bus;
+
+/* Open `spec` (can.h) with the executive's filters. Returns 0 or an IRB140_E_* code. */
+int drive_bus_open(drive_bus *db, const char *spec, const irb140_drive_profile *profile);
+void drive_bus_close(drive_bus *db);
+
+/*
+ * Send SYNC and collect feedback until all drives answered or `deadline_ns` (CLOCK_MONOTONIC)
+ * passed. Returns the number of drives with fresh feedback, or a negative code when the SYNC
+ * could not be sent. *io_ns receives the time from SYNC to the last frame (or the deadline).
+ */
+int drive_bus_exchange(drive_bus *db, int64_t deadline_ns, int64_t *io_ns);
+
+/*
+ * Send each drive its control word and the current for torque tau[i] (N·m). Non-finite or
+ * out-of-range values are never sent: that drive gets a quick-stop with zero current and
+ * the function returns IRB140_E_RANGE (the caller faults). Returns 0 otherwise.
+ */
+int drive_bus_command(drive_bus *db, const uint16_t controlword[], const double tau[]);
+
+/* CLOCK_MONOTONIC now in ns. */
+int64_t drive_bus_now_ns(void);
+
+#endif

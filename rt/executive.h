@@ -1,0 +1,159 @@
+/*
+ * The control executive's cycle: read (SYNC, six feedback frames) → update (commands,
+ * safety, trajectory sample, controller step, limits) → write (six command frames).
+ * exec_cycle() is what the real-time thread calls once per period; it allocates nothing,
+ * takes no lock, does no I/O but the bus's, and hands telemetry to another thread through
+ * lock-free rings. Lifecycle and safety policy: docs/executive.md.
+ */
+#ifndef IRB140_EXECUTIVE_H
+#define IRB140_EXECUTIVE_H
+
+#include <stdint.h>
+#include "irb140/irb140.h"
+#include "irb140/controller.h"
+#include "irb140/trajectory.h"
+#include "drive_bus.h"
+#include "lifecycle.h"
+#include "spsc_ring.h"
+
+#define EXEC_MAX_MOVES IRB140_TRAJ_MAX_SEGMENTS
+
+typedef struct exec_params {
+    double rate_hz;             /* control rate                                          */
+    int lockstep;               /* nonzero: no sleeping, the plant steps once per SYNC    */
+    double feedback_fraction;   /* real time: feedback deadline = this fraction of a period */
+    long lockstep_timeout_us;   /* lockstep: how long to wait for feedback                */
+    int missing_limit;          /* consecutive cycles without a drive's feedback → FAULT  */
+    int enable_timeout_cycles;  /* drives must reach OPERATION ENABLED within this        */
+    double start_tolerance;     /* rad: START refused farther than this from the start    */
+    double velocity_fault_scale;/* FAULT when |q̇| > scale·qd_max                         */
+    double move_to_start_speed; /* fraction of qd_max of the MoveJ to the start           */
+    int telemetry_every;        /* publish state channels every n-th cycle (1: all)       */
+} exec_params;
+
+void exec_params_default(exec_params *p);
+
+/* Per move of the program, while it runs. */
+typedef struct exec_move_stats {
+    long samples;
+    double max_position_error;  /* m   */
+    double sum_sq_position;     /* m²  */
+    double max_orientation_error; /* rad */
+    double peak_torque[IRB140_MAX_DOF]; /* N·m, |τ_cmd| */
+    double energy;              /* J, ∫ Σ τ q̇ dt */
+    int saturated_cycles;
+} exec_move_stats;
+
+/* Command kinds: the same values as irb140_msg.command_t's constants (checked by a test). */
+enum exec_command_kind {
+    EXEC_CMD_ACTIVATE = 1,
+    EXEC_CMD_DEACTIVATE = 2,
+    EXEC_CMD_START = 3,
+    EXEC_CMD_SWITCH_CONTROLLER = 4,
+    EXEC_CMD_SET_GAINS = 5,
+    EXEC_CMD_QUICK_STOP = 6,
+    EXEC_CMD_RESET = 7,
+    EXEC_CMD_SHUTDOWN = 8,
+    EXEC_CMD_MOVE_TO_START = 9
+};
+
+/* A command for the real-time thread, already validated field by field. */
+typedef struct exec_command {
+    int32_t seq;
+    int kind;                   /* irb140_msg_command_t kinds */
+    int controller;             /* SWITCH_CONTROLLER / SET_GAINS */
+    irb140_controller_config cfg; /* SET_GAINS: the complete new configuration */
+} exec_command;
+
+typedef struct exec_reply {
+    int32_t seq;
+    int kind;
+    int accepted;
+    char reason[160];
+} exec_reply;
+
+/* One cycle's telemetry record (copied to the publisher). */
+typedef struct exec_record {
+    int64_t cycle;
+    int64_t utime;              /* µs, CLOCK_REALTIME */
+    double t;                   /* s along the program */
+    int state;                  /* lifecycle_state */
+    int running;
+    int controller;
+    int move;                   /* -1 when none */
+    double q[IRB140_MAX_DOF], qd[IRB140_MAX_DOF], current[IRB140_MAX_DOF], torque[IRB140_MAX_DOF];
+    uint16_t statusword[IRB140_MAX_DOF];
+    uint8_t fresh[IRB140_MAX_DOF];
+    double q_des[IRB140_MAX_DOF], qd_des[IRB140_MAX_DOF], qdd_des[IRB140_MAX_DOF];
+    double tau_raw[IRB140_MAX_DOF], tau_cmd[IRB140_MAX_DOF];
+    unsigned saturated, slew_limited;
+    double pose_des[7], pose[7];
+    double position_error, orientation_error;
+    uint16_t emcy_code[IRB140_MAX_DOF];
+    char reason[160];           /* why FAULT / QUICK_STOP, "" otherwise */
+    int64_t commands_accepted, commands_rejected;
+    uint64_t frames_lost, frames_late, frames_bad;
+} exec_record;
+
+typedef struct executive {
+    const irb140_model *model;
+    irb140_data data;
+    const irb140_trajectory *traj;
+    irb140_traj_cursor cursor;
+    irb140_traj_sample sample;
+    irb140_controller_config cfg[4];   /* by irb140_controller_type */
+    irb140_controller_state cst;
+    int controller;
+    exec_params p;
+    drive_bus *bus;
+    lifecycle lc;
+    double dt;
+
+    /* reference */
+    double t_prog;                     /* s along the program (while running) */
+    irb140_reference ref;              /* the reference of this cycle */
+    irb140_reference hold;             /* held when ACTIVE and not running */
+    int move_to_start;                 /* a MoveJ to the program's start is running */
+    double mts_t, mts_T, mts_q0[IRB140_MAX_DOF];
+    int enabling;                      /* cycles since ACTIVATE while drives are not all enabled */
+    int controller_ready;              /* controller state initialised for this activation */
+
+    /* outputs */
+    uint16_t cw[IRB140_MAX_DOF];
+    double tau[IRB140_MAX_DOF];
+
+    /* what happened */
+    int64_t cycle;
+    int64_t commands_accepted, commands_rejected;
+    int moves_done;                    /* programs completed */
+    exec_move_stats moves[EXEC_MAX_MOVES];
+    double prev_quat[4];
+
+    /* rings to and from the non-real-time thread */
+    spsc_ring *commands;               /* exec_command, in  */
+    spsc_ring *replies;                /* exec_reply, out   */
+    spsc_ring *records;                /* exec_record, out  */
+    exec_record rec;
+} executive;
+
+/*
+ * Prepare the executive (state INACTIVE): controller configurations for the three laws are
+ * taken from `cfg_by_type[1..3]`, `controller` is the initial one.
+ */
+int exec_init(executive *ex, const irb140_model *model, const irb140_trajectory *traj,
+              const irb140_controller_config cfg_by_type[4], int controller, const exec_params *p,
+              drive_bus *bus, spsc_ring *commands, spsc_ring *replies, spsc_ring *records);
+
+/*
+ * One control cycle. `deadline_ns` (CLOCK_MONOTONIC) bounds the wait for feedback.
+ * Returns the number of fresh feedback frames (>= 0) or a negative code when the bus failed.
+ */
+int exec_cycle(executive *ex, int64_t deadline_ns, int64_t *io_ns, int64_t *compute_ns);
+
+/* Queue a command from inside the RT thread's owner (used at start: --activate, --start). */
+void exec_apply_command(executive *ex, const exec_command *cmd);
+
+/* Disable the drives in this cycle's write (shutdown path). */
+void exec_request_disable(executive *ex);
+
+#endif

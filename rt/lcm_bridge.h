@@ -1,0 +1,59 @@
+/*
+ * The executive's non-real-time side: LCM telemetry out, commands in (docs/telemetry.md).
+ * It runs on its own thread, drains the rings the loop fills, encodes each message into a
+ * preallocated buffer and publishes it (and writes it to the executive's own LCM log when
+ * one is asked for). Inbound commands are decoded by hand so that a wrong type hash, a
+ * truncated or an oversized message gets a reply with the reason; every field is checked
+ * and commands are rate-limited before anything reaches the loop.
+ */
+#ifndef IRB140_LCM_BRIDGE_H
+#define IRB140_LCM_BRIDGE_H
+
+#include <stdint.h>
+#include "executive.h"
+#include "rt_loop.h"
+#include "irb140_msg_command_t.h"
+
+#define BRIDGE_CH_JOINT "IRB140_JOINT_STATE"
+#define BRIDGE_CH_CONTROLLER "IRB140_CONTROLLER_STATE"
+#define BRIDGE_CH_TCP "IRB140_TCP_POSE"
+#define BRIDGE_CH_STATUS "IRB140_EXEC_STATUS"
+#define BRIDGE_CH_STATS "IRB140_LOOP_STATS"
+#define BRIDGE_CH_DRIVE "IRB140_DRIVE_STATUS"
+#define BRIDGE_CH_COMMAND "IRB140_COMMAND"
+#define BRIDGE_CH_REPLY "IRB140_COMMAND_REPLY"
+
+typedef struct lcm_bridge lcm_bridge;
+
+typedef struct bridge_config {
+    const char *url;            /* LCM URL, e.g. udpm://239.255.76.67:7667?ttl=0 */
+    const char *log_path;       /* NULL: no log of our own */
+    const irb140_model *model;  /* for building controller configurations */
+    const char *program_name;
+    double status_hz;           /* exec_status rate, default 10 */
+    double command_rate;        /* commands per second accepted (token bucket), default 50 */
+    int command_burst;          /* bucket size, default 20 */
+} bridge_config;
+
+/* Create (LCM instance, subscriptions, log). Returns NULL and writes why into err. */
+lcm_bridge *bridge_create(const bridge_config *cfg, executive *ex, rt_loop *loop,
+                          spsc_ring *commands, spsc_ring *replies, spsc_ring *records,
+                          char *err, int err_size);
+void bridge_destroy(lcm_bridge *b);
+
+/* One round: handle inbound LCM for up to timeout_ms, publish what the loop produced. */
+void bridge_poll(lcm_bridge *b, int timeout_ms);
+
+/* Publish the final statistics and status, flush the log. */
+void bridge_finish(lcm_bridge *b);
+
+/*
+ * Validate a decoded command's fields (independent of the lifecycle state, which the loop
+ * judges). Fills `out` on success; returns 0 or -1 with a static or formatted reason.
+ * Exposed for tests.
+ */
+int bridge_validate_command(const irb140_msg_command_t *msg, const irb140_model *model,
+                            const irb140_controller_config current[4], exec_command *out,
+                            char *reason, int reason_size);
+
+#endif

@@ -1,0 +1,68 @@
+#include <math.h>
+#include "rt_summary.h"
+
+void summary_print_second(FILE *out, const executive *ex, const loop_window *w)
+{
+    fprintf(out, "t %6.1f s  %-10s %s  cycles %5lld  wake p99 %6.1f us  io p99 %6.1f us  compute p99 %6.1f us  "
+                 "overruns %lld  lost %llu\n",
+            ex->cycle / ex->p.rate_hz, lifecycle_state_name(ex->lc.state), ex->lc.running ? "running" : "holding",
+            (long long)w->cycles, timing_stats_percentile(&w->wakeup, 0.99), timing_stats_percentile(&w->io_wait, 0.99),
+            timing_stats_percentile(&w->compute, 0.99), (long long)w->overruns,
+            (unsigned long long)ex->bus->count.frames_lost);
+    fflush(out);
+}
+
+void summary_print_moves(FILE *out, const executive *ex)
+{
+    const irb140_trajectory *tr = ex->traj;
+    fprintf(out, "\nPer move (%s):\n", ex->moves_done ? "program completed" : "program NOT completed");
+    fprintf(out, "%-4s %-22s %10s %10s %10s  %-47s %9s\n", "move", "name", "max [um]", "rms [um]", "ori [mrad]",
+           "peak |tau| j1..j6 [N*m]", "energy [J]");
+    double worst = 0.0, sum_sq = 0.0, energy = 0.0;
+    long samples = 0;
+    int last_move = -1;
+    for (int k = 0; k < tr->count; ++k) {
+        const int mv = tr->seg[k].move;
+        if (mv == last_move || mv < 0 || mv >= EXEC_MAX_MOVES) continue;
+        last_move = mv;
+        const exec_move_stats *s = &ex->moves[mv];
+        if (s->samples == 0) continue;
+        fprintf(out, "%-4d %-22s %10.3f %10.3f %10.4f  %7.2f %7.2f %7.2f %7.3f %7.3f %7.3f %9.3f\n", mv + 1,
+                tr->seg[k].name, s->max_position_error * 1e6, sqrt(s->sum_sq_position / s->samples) * 1e6,
+                s->max_orientation_error * 1e3, s->peak_torque[0], s->peak_torque[1], s->peak_torque[2],
+                s->peak_torque[3], s->peak_torque[4], s->peak_torque[5], s->energy);
+        worst = fmax(worst, s->max_position_error);
+        sum_sq += s->sum_sq_position;
+        samples += s->samples;
+        energy += s->energy;
+    }
+    if (samples)
+        fprintf(out, "%-4s %-22s %10.3f %10.3f %10s  %-47s %9.3f\n", "all", "", worst * 1e6,
+                sqrt(sum_sq / samples) * 1e6, "", "", energy);
+    fprintf(out, "max TCP position error over the program: %.3f um\n", worst * 1e6);
+}
+
+static void row(FILE *out, const char *name, const timing_stats *s)
+{
+    fprintf(out, "%-26s %9lld %9.1f %9.1f %9.1f %9.1f %9.1f\n", name, (long long)s->count, s->count ? s->min : 0.0,
+            timing_stats_mean(s), timing_stats_percentile(s, 0.99), timing_stats_percentile(s, 0.999),
+            s->count ? s->max : 0.0);
+}
+
+void summary_print_loop(FILE *out, const executive *ex, const loop_window *t)
+{
+    fprintf(out, "\nLoop statistics over %.1f s (%lld cycles at %g Hz%s):\n", t->seconds, (long long)t->cycles,
+            ex->p.rate_hz, ex->p.lockstep ? ", lockstep" : "");
+    fprintf(out, "%-26s %9s %9s %9s %9s %9s %9s\n", "[us]", "count", "min", "mean", "p99", "p99.9", "max");
+    row(out, "wake-up latency", &t->wakeup);
+    row(out, "period jitter", &t->period_jitter);
+    row(out, "I/O (SYNC -> 6 feedback)", &t->io_wait);
+    row(out, "compute (update)", &t->compute);
+    fprintf(out, "overruns %lld (cycles skipped %lld), feedback frames lost %llu, late %llu, bad %llu, "
+                 "commands accepted %lld rejected %lld\n",
+            (long long)t->overruns, (long long)t->skipped, (unsigned long long)ex->bus->count.frames_lost,
+            (unsigned long long)ex->bus->count.frames_late, (unsigned long long)ex->bus->count.frames_bad,
+            (long long)ex->commands_accepted, (long long)ex->commands_rejected);
+    fprintf(out, "final state %s%s%s\n", lifecycle_state_name(ex->lc.state), ex->lc.reason[0] ? ": " : "",
+            ex->lc.reason);
+}

@@ -10,3 +10,23 @@ target_link_libraries(irb140_rt_lcm PUBLIC irb140_rt_core irb140_lcm)
 add_executable(irb140-rt main.c)
 target_link_libraries(irb140-rt PRIVATE irb140_rt_lcm)
 set_target_properties(irb140-rt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/rt)
+
+add_executable(irb140-cmd cmd_main.c)
+target_link_libraries(irb140-cmd PRIVATE irb140_lcm m)
+set_target_properties(irb140-cmd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/rt)
+
+if(IRB140_BUILD_TESTS)
+  # Whole-system runs: irb140-plant and irb140-rt as separate processes, each test on its own
+  # user-space bus port and LCM port so that ctest -j works. Thresholds catch real regressions
+  # (a sign error in C q̇ gives hundreds of µm; see docs/results.md for the measured figures).
+  set(sys ${CMAKE_CURRENT_SOURCE_DIR}/tests/system_run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  add_test(NAME rt_thesis_ctc_lockstep COMMAND ${sys} 47201 7801 25 "--lockstep --inner-step 5e-5" -- --lockstep)
+  add_test(NAME rt_thesis_pid_lockstep COMMAND ${sys} 47202 7802 1200 "--lockstep --inner-step 5e-5" -- --lockstep --controller pid)
+  # Real time on a shared machine: run alone, ask for SCHED_FIFO (refused → a warning), and
+  # allow the scheduler's pauses a few more cycles before the feedback watchdog trips.
+  add_test(NAME rt_thesis_ctc_realtime COMMAND ${sys} 47203 7803 5000 "--watchdog 500" -- --priority 80 --missing-limit 20)
+  set_tests_properties(rt_thesis_ctc_realtime PROPERTIES RUN_SERIAL TRUE)
+  add_test(NAME rt_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/commands.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 47204 7804)
+  set_tests_properties(rt_thesis_ctc_lockstep rt_thesis_pid_lockstep rt_thesis_ctc_realtime rt_commands
+    PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS")
+endif()

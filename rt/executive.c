@@ -99,7 +99,9 @@ static void do_start(executive *ex, const exec_command *cmd)
 {
     const char *why = NULL;
     if (ex->lc.state != LC_ACTIVE) {
-        reply(ex, cmd, 0, ex->lc.state == LC_INACTIVE ? "drives are disabled: activate first" : "not active");
+        lifecycle probe = ex->lc; /* the lifecycle says why START is illegal here */
+        lifecycle_apply(&probe, LC_EV_START, NULL, &why);
+        reply(ex, cmd, 0, why);
         return;
     }
     if (ex->enabling || ex->move_to_start) {
@@ -208,6 +210,12 @@ void exec_apply_command(executive *ex, const exec_command *cmd)
         break;
     }
     reply(ex, cmd, 0, why);
+}
+
+void exec_skip_cycles(executive *ex, int64_t cycles)
+{
+    if (ex->lc.state == LC_ACTIVE && ex->lc.running) ex->t_prog += (double)cycles * ex->dt;
+    if (ex->move_to_start) ex->mts_t += (double)cycles * ex->dt;
 }
 
 void exec_request_disable(executive *ex)

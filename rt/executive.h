@@ -153,6 +153,12 @@ int exec_cycle(executive *ex, int64_t deadline_ns, int64_t *io_ns, int64_t *comp
 /* Queue a command from inside the RT thread's owner (used at start: --activate, --start). */
 void exec_apply_command(executive *ex, const exec_command *cmd);
 
+/*
+ * The loop skipped `cycles` deadlines (overrun policy): the program's time moves on with
+ * the wall clock, so the reference does not fall behind the plant.
+ */
+void exec_skip_cycles(executive *ex, int64_t cycles);
+
 /* Disable the drives in this cycle's write (shutdown path). */
 void exec_request_disable(executive *ex);
 

@@ -47,6 +47,7 @@ static const char usage_text[] =
     "      --start             then run the program (after a MoveJ to its start when needed)\n"
     "      --exit-when-done    stop once the program has run (or on a fault)\n"
     "      --telemetry-every N publish the state channels every N-th cycle (default 1)\n"
+    "      --missing-limit N   FAULT after N consecutive cycles without a drive's feedback (default 3)\n"
     "  -q, --quiet             no per-second lines\n"
     "  -h, --help\n"
     "\n"
@@ -65,6 +66,7 @@ static void on_signal(int sig)
 typedef struct options {
     const char *bus, *model, *drives, *profile, *program, *lcm, *log;
     int controller, waits, priority, cpu, lockstep, activate, start, exit_when_done, telemetry_every, quiet;
+    int missing_limit;
     double omega, rate, duration;
 } options;
 
@@ -83,7 +85,7 @@ static int parse_double(const char *opt, const char *text, double lo, double hi,
 
 static int parse_options(int argc, char **argv, options *o)
 {
-    enum { O_WAITS = 256, O_PRIO, O_CPU, O_ACT, O_START, O_EXIT, O_TELE };
+    enum { O_WAITS = 256, O_PRIO, O_CPU, O_ACT, O_START, O_EXIT, O_TELE, O_MISSING };
     static const struct option longs[] = {
         {"bus", required_argument, 0, 'b'},      {"model", required_argument, 0, 'm'},
         {"drives", required_argument, 0, 'd'},   {"profile", required_argument, 0, 'p'},
@@ -95,6 +97,7 @@ static int parse_options(int argc, char **argv, options *o)
         {"lockstep", no_argument, 0, 'L'},       {"activate", no_argument, 0, O_ACT},
         {"start", no_argument, 0, O_START},      {"exit-when-done", no_argument, 0, O_EXIT},
         {"telemetry-every", required_argument, 0, O_TELE}, {"quiet", no_argument, 0, 'q'},
+        {"missing-limit", required_argument, 0, O_MISSING},
         {"help", no_argument, 0, 'h'},           {0, 0, 0, 0}};
     memset(o, 0, sizeof *o);
     o->controller = IRB140_CTRL_CTC;
@@ -135,6 +138,7 @@ static int parse_options(int argc, char **argv, options *o)
         case O_START: o->activate = o->start = 1; break;
         case O_EXIT: o->exit_when_done = 1; break;
         case O_TELE: if (parse_double("--telemetry-every", optarg, 1, 1e6, &v)) return -1; o->telemetry_every = (int)v; break;
+        case O_MISSING: if (parse_double("--missing-limit", optarg, 1, 1000, &v)) return -1; o->missing_limit = (int)v; break;
         case 'q': o->quiet = 1; break;
         case 'h': fputs(usage_text, stdout); exit(0);
         default: fputs(usage_text, stderr); return -1;
@@ -267,6 +271,7 @@ int main(int argc, char **argv)
     p.rate_hz = o.rate;
     p.lockstep = o.lockstep;
     p.telemetry_every = o.telemetry_every;
+    if (o.missing_limit > 0) p.missing_limit = o.missing_limit;
     static executive ex;
     if (exec_init(&ex, &s.model, &s.traj, s.cfg, o.controller, &p, &bus, &commands, &replies, &records)) {
         fprintf(stderr, "irb140-rt: executive setup failed\n");

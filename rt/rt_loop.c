@@ -114,6 +114,7 @@ int rt_loop_run(rt_loop *loop)
                 int64_t behind = (end - next) / period + 1;
                 w->skipped += behind;
                 next += behind * period;
+                exec_skip_cycles(ex, behind);
             }
         }
         auto_commands(loop);

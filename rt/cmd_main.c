@@ -1,0 +1,197 @@
+/*
+ * irb140-cmd: send one command to the executive over LCM and print its reply.
+ * Exit status: 0 accepted, 1 rejected, 2 usage, 3 no reply in time.
+ */
+#define _GNU_SOURCE
+#include <getopt.h>
+#include <lcm/lcm.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/select.h>
+#include <time.h>
+#include <unistd.h>
+#include "irb140_msg_command_t.h"
+#include "irb140_msg_command_reply_t.h"
+#include "irb140_msg_exec_status_t.h"
+
+static const char usage_text[] =
+    "Usage: irb140-cmd [options] COMMAND [ARGS]\n"
+    "\n"
+    "Commands: activate, deactivate, start, move-to-start, quick-stop, reset, shutdown,\n"
+    "          switch ctc|pid|pdg, omega W (CTC gains, all joints), status (print the executive's status)\n"
+    "\n"
+    "  -u, --lcm URL        LCM URL (default udpm://239.255.76.67:7667?ttl=0)\n"
+    "  -t, --timeout S      seconds to wait for the reply (default 2)\n"
+    "      --seq N          sequence number (default: the process id)\n"
+    "      --raw HEX        publish these bytes on the command channel instead (for tests)\n"
+    "      --wait-state S   after the reply, wait until the executive reports state S (e.g. ACTIVE)\n"
+    "  -h, --help\n"
+    "\n"
+    "Examples:\n"
+    "  irb140-cmd activate && irb140-cmd start\n"
+    "  irb140-cmd switch pid\n"
+    "  irb140-cmd omega 50\n"
+    "  irb140-cmd --wait-state INACTIVE reset\n";
+
+typedef struct state {
+    int32_t seq;
+    int got_reply;
+    int accepted;
+    char reason[256];
+    char state[32];
+    int running;
+    char fault[256];
+} state;
+
+static void on_reply(const lcm_recv_buf_t *rbuf, const char *channel, const irb140_msg_command_reply_t *msg, void *user)
+{
+    (void)rbuf;
+    (void)channel;
+    state *s = user;
+    if (msg->seq != s->seq && msg->seq != -1) return;
+    s->got_reply = 1;
+    s->accepted = msg->accepted;
+    snprintf(s->reason, sizeof s->reason, "%s", msg->reason);
+}
+
+static void on_status(const lcm_recv_buf_t *rbuf, const char *channel, const irb140_msg_exec_status_t *msg, void *user)
+{
+    (void)rbuf;
+    (void)channel;
+    state *s = user;
+    snprintf(s->state, sizeof s->state, "%s", msg->state_name);
+    snprintf(s->fault, sizeof s->fault, "%s", msg->fault_reason);
+    s->running = msg->running;
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static int parse_hex(const char *hex, unsigned char *out, int max)
+{
+    int n = 0;
+    for (const char *p = hex; *p && n < max; p += 2) {
+        unsigned v;
+        if (!p[1] || sscanf(p, "%2x", &v) != 1) return -1;
+        out[n++] = (unsigned char)v;
+    }
+    return n;
+}
+
+int main(int argc, char **argv)
+{
+    enum { O_SEQ = 256, O_RAW, O_WAIT };
+    static const struct option longs[] = {{"lcm", required_argument, 0, 'u'}, {"timeout", required_argument, 0, 't'},
+                                          {"seq", required_argument, 0, O_SEQ}, {"raw", required_argument, 0, O_RAW},
+                                          {"wait-state", required_argument, 0, O_WAIT}, {"help", no_argument, 0, 'h'},
+                                          {0, 0, 0, 0}};
+    const char *url = "udpm://239.255.76.67:7667?ttl=0", *raw = NULL, *wait_state = NULL;
+    double timeout = 2.0;
+    state s;
+    memset(&s, 0, sizeof s);
+    s.seq = (int32_t)getpid();
+    int c;
+    while ((c = getopt_long(argc, argv, "+u:t:h", longs, NULL)) != -1) {
+        switch (c) {
+        case 'u': url = optarg; break;
+        case 't': timeout = atof(optarg); break;
+        case O_SEQ: s.seq = atoi(optarg); break;
+        case O_RAW: raw = optarg; break;
+        case O_WAIT: wait_state = optarg; break;
+        case 'h': fputs(usage_text, stdout); return 0;
+        default: fputs(usage_text, stderr); return 2;
+        }
+    }
+    irb140_msg_command_t cmd;
+    memset(&cmd, 0, sizeof cmd);
+    cmd.program = "";
+    cmd.seq = s.seq;
+    const char *what = optind < argc ? argv[optind] : NULL;
+    int status_only = 0;
+    if (!raw) {
+        if (!what) {
+            fputs(usage_text, stderr);
+            return 2;
+        }
+        static const struct { const char *name; int kind; } simple[] = {
+            {"activate", IRB140_MSG_COMMAND_T_ACTIVATE}, {"deactivate", IRB140_MSG_COMMAND_T_DEACTIVATE},
+            {"start", IRB140_MSG_COMMAND_T_START}, {"move-to-start", IRB140_MSG_COMMAND_T_MOVE_TO_START},
+            {"quick-stop", IRB140_MSG_COMMAND_T_QUICK_STOP}, {"reset", IRB140_MSG_COMMAND_T_RESET},
+            {"shutdown", IRB140_MSG_COMMAND_T_SHUTDOWN}};
+        for (size_t k = 0; k < sizeof simple / sizeof simple[0]; ++k)
+            if (!strcmp(what, simple[k].name)) cmd.kind = (int8_t)simple[k].kind;
+        if (!strcmp(what, "status")) {
+            status_only = 1;
+        } else if (!strcmp(what, "switch") && optind + 1 < argc) {
+            const char *law = argv[optind + 1];
+            cmd.kind = IRB140_MSG_COMMAND_T_SWITCH_CONTROLLER;
+            cmd.controller = !strcmp(law, "ctc") ? 1 : !strcmp(law, "pid") ? 2 : !strcmp(law, "pdg") ? 3 : 0;
+            if (!cmd.controller) {
+                fprintf(stderr, "irb140-cmd: switch: '%s' is not ctc, pid or pdg\n", law);
+                return 2;
+            }
+        } else if (!strcmp(what, "omega") && optind + 1 < argc) {
+            cmd.kind = IRB140_MSG_COMMAND_T_SET_GAINS;
+            cmd.controller = IRB140_MSG_COMMAND_T_CTC;
+            /* strtod accepts nan and inf: the executive, not this tool, is what must refuse them */
+            double w = strtod(argv[optind + 1], NULL);
+            for (int i = 0; i < 6; ++i) cmd.omega[i] = w;
+        } else if (!cmd.kind) {
+            fprintf(stderr, "irb140-cmd: unknown command '%s' (try --help)\n", what);
+            return 2;
+        }
+    }
+    lcm_t *lcm = lcm_create(url);
+    if (!lcm) {
+        fprintf(stderr, "irb140-cmd: lcm_create(%s) failed\n", url);
+        return 2;
+    }
+    irb140_msg_command_reply_t_subscribe(lcm, "IRB140_COMMAND_REPLY", on_reply, &s);
+    irb140_msg_exec_status_t_subscribe(lcm, "IRB140_EXEC_STATUS", on_status, &s);
+    if (status_only) {
+        double end = now_s() + timeout;
+        while (!s.state[0] && now_s() < end) lcm_handle_timeout(lcm, 50);
+        if (!s.state[0]) {
+            fprintf(stderr, "irb140-cmd: no status from the executive within %.1f s\n", timeout);
+            return 3;
+        }
+        printf("state %s%s%s%s\n", s.state, s.running ? " running" : "", s.fault[0] ? ": " : "", s.fault);
+        return 0;
+    }
+    if (raw) {
+        unsigned char bytes[4096];
+        int n = parse_hex(raw, bytes, sizeof bytes);
+        if (n < 0) {
+            fprintf(stderr, "irb140-cmd: --raw: not hex\n");
+            return 2;
+        }
+        s.seq = -1;
+        lcm_publish(lcm, "IRB140_COMMAND", bytes, (unsigned)n);
+    } else {
+        irb140_msg_command_t_publish(lcm, "IRB140_COMMAND", &cmd);
+    }
+    const double end = now_s() + timeout;
+    while (!s.got_reply && now_s() < end) lcm_handle_timeout(lcm, 50);
+    if (!s.got_reply) {
+        fprintf(stderr, "irb140-cmd: no reply within %.1f s (is irb140-rt running on %s?)\n", timeout, url);
+        return 3;
+    }
+    printf("%s%s%s\n", s.accepted ? "accepted" : "rejected", s.reason[0] ? ": " : "", s.reason);
+    if (s.accepted && wait_state) {
+        const double end2 = now_s() + timeout;
+        while (strcmp(s.state, wait_state) && now_s() < end2) lcm_handle_timeout(lcm, 50);
+        if (strcmp(s.state, wait_state)) {
+            fprintf(stderr, "irb140-cmd: state is %s, not %s, after %.1f s\n", s.state[0] ? s.state : "unknown",
+                    wait_state, timeout);
+            return 3;
+        }
+    }
+    lcm_destroy(lcm);
+    return s.accepted ? 0 : 1;
+}

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Commands over LCM against a live plant + executive: activate, start, a bumpless switch of
+# controller mid-run, quick stop, reset, and the rejections (illegal in the state, bad values,
+# malformed bytes), each asserted from the replies and the executive's status.
+# Usage: commands.sh BUILD SOURCE BUS_PORT LCM_PORT
+set -u
+build=$1 source=$2
+bus="udp://239.255.40.1:$3"
+lcm="udpm://239.255.76.67:$4?ttl=0"
+work=$(mktemp -d)
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; wait "$p" 2>/dev/null; done; rm -rf "$work"; }
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; echo "--- executive:"; cat "$work/rt.log"; exit 1; }
+cmd() { "$build/rt/irb140-cmd" --lcm "$lcm" --timeout 3 "$@"; }
+expect_ok() { out=$(cmd "$@") || fail "'$*' was not accepted: $out"; echo "$* -> $out"; }
+expect_rejected() {  # expect_rejected "reason substring" args...
+  local want=$1; shift
+  out=$(cmd "$@"); rc=$?
+  [[ $rc -eq 1 ]] || fail "'$*' should be rejected (exit $rc): $out"
+  [[ "$out" == *"$want"* ]] || fail "'$*' rejected for another reason: $out (wanted: $want)"
+  echo "$* -> $out"
+}
+
+"$build/plant_ode/irb140-plant" --bus "$bus" -m "$source/models/irb140.yaml" -d "$source/models/irb140-drives.yaml" \
+  --watchdog 500 >"$work/plant.log" 2>&1 &
+pids+=($!)
+sleep 0.3
+"$build/rt/irb140-rt" --bus "$bus" --lcm "$lcm" --priority 0 -q --rate 500 >"$work/rt.log" 2>&1 &
+rt_pid=$!
+pids+=($rt_pid)
+sleep 1
+
+expect_rejected "activate first" start
+expect_rejected "not in (0, 2000]" omega nan
+expect_rejected "not in (0, 2000]" omega -5
+expect_rejected "malformed command" --raw 0102030405
+expect_ok --wait-state ACTIVE activate
+expect_rejected "already active" activate
+expect_ok start
+sleep 2
+expect_ok switch pid
+sleep 1
+expect_ok switch ctc
+expect_ok omega 80
+status=$(cmd status) || fail "no status"
+[[ "$status" == *"ACTIVE running"* ]] || fail "not running after the switches: $status"
+expect_ok --wait-state QUICK_STOP quick-stop
+expect_rejected "reset first" start
+expect_ok --wait-state INACTIVE reset
+status=$(cmd status)
+[[ "$status" == "state INACTIVE" ]] || fail "after reset: $status"
+expect_ok shutdown
+for _ in $(seq 50); do kill -0 "$rt_pid" 2>/dev/null || break; sleep 0.1; done
+kill -0 "$rt_pid" 2>/dev/null && fail "the executive did not exit after shutdown"
+wait "$rt_pid"; rc=$?
+[[ $rc -eq 0 ]] || fail "executive exit status $rc"
+grep -q "final state INACTIVE" "$work/rt.log" || fail "final state is not INACTIVE"
+# the switch to PID and back must not have made a torque jump: no saturation/fault happened
+grep -q "FAULT" "$work/rt.log" && fail "a FAULT happened"
+echo "PASS"

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# One whole-system run for ctest: the plant and the executive as separate processes on a
+# private user-space bus and LCM port; both are stopped on exit, also on failure.
+# Usage: system_run.sh BUILD SOURCE BUS_PORT LCM_PORT MAX_ERROR_UM PLANT_ARGS -- RT_ARGS...
+# Passes when the executive exits 0, the program completed, and the max TCP error <= MAX_ERROR_UM.
+set -u
+build=$1 source=$2 bus_port=$3 lcm_port=$4 max_um=$5 plant_args=$6
+shift 6
+[[ "${1:-}" == "--" ]] && shift
+bus="udp://239.255.40.1:$bus_port"
+lcm="udpm://239.255.76.67:$lcm_port?ttl=0"
+work=$(mktemp -d)
+plant_pid=""
+cleanup() {
+  [[ -n "$plant_pid" ]] && kill -TERM "$plant_pid" 2>/dev/null && wait "$plant_pid" 2>/dev/null
+  rm -rf "$work"
+}
+trap cleanup EXIT
+
+# In real time the plant is a real-time process too: SCHED_FIFO below the executive when allowed.
+chrt=()
+if [[ "$plant_args" != *--lockstep* ]] && chrt -f 70 true 2>/dev/null; then chrt=(chrt -f 70); fi
+# shellcheck disable=SC2086
+"${chrt[@]}" "$build/plant_ode/irb140-plant" --bus "$bus" -m "$source/models/irb140.yaml" -d "$source/models/irb140-drives.yaml" \
+  $plant_args >"$work/plant.log" 2>&1 &
+plant_pid=$!
+sleep 0.3
+timeout 300 "$build/rt/irb140-rt" --bus "$bus" --lcm "$lcm" --priority 0 --start --exit-when-done -q "$@" \
+  >"$work/rt.log" 2>&1
+rc=$?
+cat "$work/rt.log"
+if [[ $rc -ne 0 ]]; then
+  echo "FAIL: irb140-rt exited $rc"; echo "--- plant:"; cat "$work/plant.log"; exit 1
+fi
+grep -q "program completed" "$work/rt.log" || { echo "FAIL: the program did not complete"; exit 1; }
+grep -q "final state FAULT" "$work/rt.log" && { echo "FAIL: ended in FAULT"; exit 1; }
+err=$(sed -n 's/^max TCP position error over the program: \([0-9.]*\) um$/\1/p' "$work/rt.log")
+[[ -n "$err" ]] || { echo "FAIL: no error figure in the output"; exit 1; }
+awk -v e="$err" -v m="$max_um" 'BEGIN { exit !(e <= m) }' || { echo "FAIL: max TCP error $err um > $max_um um"; exit 1; }
+echo "PASS: max TCP error $err um <= $max_um um"

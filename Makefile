@@ -4,7 +4,7 @@ BUILD_ASAN ?= build-asan
 JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_ARGS ?=
 
-.PHONY: all deps configure build run test test-asan bench clean
+.PHONY: all deps configure build run demo-kin test test-asan bench clean
 
 all: build
 
@@ -19,7 +19,14 @@ configure: $(BUILD)/build.ninja
 build: deps configure
 	cmake --build $(BUILD) -j $(JOBS)
 
+# the whole system: ODE plant + executive over CAN, the thesis trajectory with CTC ω = 100
+# (RUN_ARGS="--controller pid", "--profile realistic", "--realtime", "--program FILE")
+RUN_ARGS ?=
 run: build
+	scripts/run-demo.sh --build $(BUILD) $(RUN_ARGS)
+
+# the core library on its own: reference poses, IK, dynamics cross-checks
+demo-kin: build
 	$(BUILD)/tools/irb140-kin demo
 
 test: build

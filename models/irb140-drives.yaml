@@ -10,13 +10,15 @@ format: irb140-drives/1
 profiles:
   ideal:
     description: the thesis model - no friction, no rotor inertia, torque = command
+    # wrist torque constants 0.01 N*m/A: the protocol's 0.1 mA step is then 1 uN*m, fine enough
+    # for the wrist's tiny inertias; axes 1-3 keep 1 N*m/A (up to 150 A = 150 N*m)
     joints:
       - {gear_ratio: 1, torque_constant: 1, encoder_counts: 16777216}
       - {gear_ratio: 1, torque_constant: 1, encoder_counts: 16777216}
       - {gear_ratio: 1, torque_constant: 1, encoder_counts: 16777216}
-      - {gear_ratio: 1, torque_constant: 1, encoder_counts: 16777216}
-      - {gear_ratio: 1, torque_constant: 1, encoder_counts: 16777216}
-      - {gear_ratio: 1, torque_constant: 1, encoder_counts: 16777216}
+      - {gear_ratio: 1, torque_constant: 0.01, encoder_counts: 16777216}
+      - {gear_ratio: 1, torque_constant: 0.01, encoder_counts: 16777216}
+      - {gear_ratio: 1, torque_constant: 0.01, encoder_counts: 16777216}
   realistic:
     description: plausible IRB 140-class drives (see docs/plant.md for sources and reasoning)
     joints:

@@ -19,7 +19,9 @@ void irb140_drive_profile_ideal(int dof, irb140_drive_profile *p)
     for (int i = 0; i < IRB140_MAX_DOF; ++i) {
         irb140_drive_params *j = &p->joint[i];
         j->gear_ratio = 1.0;
-        j->torque_constant = 1.0;
+        /* wrist: 1 A = 0.01 N·m, so that the protocol's 0.1 mA step is 1 µN·m — the wrist's
+           inertias (down to 1e-5 kg·m²) need torques that fine to track to the µrad */
+        j->torque_constant = i < 3 ? 1.0 : 0.01;
         j->coulomb_velocity = 0.005;
         j->encoder_counts = 16777216.0; /* 2^24: 0.37 µrad, far below the thesis model's errors */
     }

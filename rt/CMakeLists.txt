@@ -20,13 +20,16 @@ if(IRB140_BUILD_TESTS)
   # user-space bus port and LCM port so that ctest -j works. Thresholds catch real regressions
   # (a sign error in C q̇ gives hundreds of µm; see docs/results.md for the measured figures).
   set(sys ${CMAKE_CURRENT_SOURCE_DIR}/tests/system_run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  add_test(NAME rt_thesis_ctc_lockstep COMMAND ${sys} 47201 7801 25 "--lockstep --inner-step 5e-5" -- --lockstep)
-  add_test(NAME rt_thesis_pid_lockstep COMMAND ${sys} 47202 7802 1200 "--lockstep --inner-step 5e-5" -- --lockstep --controller pid)
+  add_test(NAME rt_thesis_ctc_lockstep COMMAND ${sys} 47401 7901 25 "--lockstep --inner-step 5e-5" -- --lockstep)
+  add_test(NAME rt_thesis_pid_lockstep COMMAND ${sys} 47402 7902 1200 "--lockstep --inner-step 5e-5" -- --lockstep --controller pid)
   # Real time on a shared machine: run alone, ask for SCHED_FIFO (refused → a warning), and
   # allow the scheduler's pauses a few more cycles before the feedback watchdog trips.
-  add_test(NAME rt_thesis_ctc_realtime COMMAND ${sys} 47203 7803 5000 "--watchdog 500" -- --priority 80 --missing-limit 20)
+  add_test(NAME rt_thesis_ctc_realtime COMMAND ${sys} 47403 7903 5000 "--watchdog 500" -- --priority 80 --missing-limit 20)
   set_tests_properties(rt_thesis_ctc_realtime PROPERTIES RUN_SERIAL TRUE)
-  add_test(NAME rt_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/commands.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 47204 7804)
+  add_test(NAME rt_thesis_pid_realtime COMMAND ${sys} 47405 7905 5000 "--watchdog 500" -- --controller pid --priority 80 --missing-limit 20)
+  set_tests_properties(rt_thesis_pid_realtime PROPERTIES RUN_SERIAL TRUE TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS")
+  add_test(NAME rt_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/commands.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 47404 7904)
+  set_tests_properties(rt_commands PROPERTIES RUN_SERIAL TRUE)
   set_tests_properties(rt_thesis_ctc_lockstep rt_thesis_pid_lockstep rt_thesis_ctc_realtime rt_commands
     PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS")
 endif()

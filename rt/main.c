@@ -48,6 +48,7 @@ static const char usage_text[] =
     "      --exit-when-done    stop once the program has run (or on a fault)\n"
     "      --telemetry-every N publish the state channels every N-th cycle (default 1)\n"
     "      --missing-limit N   FAULT after N consecutive cycles without a drive's feedback (default 3)\n"
+    "      --stats-hz HZ       rate of IRB140_LOOP_STATS windows (default 10)\n"
     "  -q, --quiet             no per-second lines\n"
     "  -h, --help\n"
     "\n"
@@ -67,7 +68,7 @@ typedef struct options {
     const char *bus, *model, *drives, *profile, *program, *lcm, *log;
     int controller, waits, priority, cpu, lockstep, activate, start, exit_when_done, telemetry_every, quiet;
     int missing_limit;
-    double omega, rate, duration;
+    double omega, rate, duration, stats_hz;
 } options;
 
 static int parse_double(const char *opt, const char *text, double lo, double hi, double *out)
@@ -85,7 +86,7 @@ static int parse_double(const char *opt, const char *text, double lo, double hi,
 
 static int parse_options(int argc, char **argv, options *o)
 {
-    enum { O_WAITS = 256, O_PRIO, O_CPU, O_ACT, O_START, O_EXIT, O_TELE, O_MISSING };
+    enum { O_WAITS = 256, O_PRIO, O_CPU, O_ACT, O_START, O_EXIT, O_TELE, O_MISSING, O_STATS };
     static const struct option longs[] = {
         {"bus", required_argument, 0, 'b'},      {"model", required_argument, 0, 'm'},
         {"drives", required_argument, 0, 'd'},   {"profile", required_argument, 0, 'p'},
@@ -97,7 +98,7 @@ static int parse_options(int argc, char **argv, options *o)
         {"lockstep", no_argument, 0, 'L'},       {"activate", no_argument, 0, O_ACT},
         {"start", no_argument, 0, O_START},      {"exit-when-done", no_argument, 0, O_EXIT},
         {"telemetry-every", required_argument, 0, O_TELE}, {"quiet", no_argument, 0, 'q'},
-        {"missing-limit", required_argument, 0, O_MISSING},
+        {"missing-limit", required_argument, 0, O_MISSING}, {"stats-hz", required_argument, 0, O_STATS},
         {"help", no_argument, 0, 'h'},           {0, 0, 0, 0}};
     memset(o, 0, sizeof *o);
     o->controller = IRB140_CTRL_CTC;
@@ -106,6 +107,7 @@ static int parse_options(int argc, char **argv, options *o)
     o->priority = 80;
     o->cpu = -1;
     o->telemetry_every = 1;
+    o->stats_hz = 10.0;
     o->lcm = "udpm://239.255.76.67:7667?ttl=0";
     int c;
     double v;
@@ -139,6 +141,7 @@ static int parse_options(int argc, char **argv, options *o)
         case O_EXIT: o->exit_when_done = 1; break;
         case O_TELE: if (parse_double("--telemetry-every", optarg, 1, 1e6, &v)) return -1; o->telemetry_every = (int)v; break;
         case O_MISSING: if (parse_double("--missing-limit", optarg, 1, 1000, &v)) return -1; o->missing_limit = (int)v; break;
+        case O_STATS: if (parse_double("--stats-hz", optarg, 0.1, 100, &o->stats_hz)) return -1; break;
         case 'q': o->quiet = 1; break;
         case 'h': fputs(usage_text, stdout); exit(0);
         default: fputs(usage_text, stderr); return -1;
@@ -283,6 +286,7 @@ int main(int argc, char **argv)
     loop.auto_activate = o.activate;
     loop.auto_start = o.start;
     loop.exit_when_done = o.exit_when_done;
+    loop.window_s = 1.0 / o.stats_hz;
 
     char err[256];
     bridge_config bc = {o.lcm, o.log, &s.model, s.program.name, 10.0, 50.0, 20};
@@ -305,15 +309,20 @@ int main(int argc, char **argv)
         fprintf(stderr, "irb140-rt: pthread_create: %s\n", strerror(rc));
         return 1;
     }
+    /* a line per second from the windows of the last second */
+    const int64_t windows_per_line = (int64_t)(o.stats_hz + 0.5) > 0 ? (int64_t)(o.stats_hz + 0.5) : 1;
     int64_t printed_seq = 0;
+    static loop_window second;
     while (!__atomic_load_n(&lt.done, __ATOMIC_ACQUIRE)) {
         if (g_stop) loop.stop = 1;
         bridge_poll(bridge, 5);
         int64_t seq;
         const loop_window *w = rt_loop_last_window(&loop, &seq);
-        if (!o.quiet && seq != printed_seq) {
+        if (seq != printed_seq) {
+            if (printed_seq == 0 || (seq - 1) % windows_per_line == 0) loop_window_reset(&second);
+            loop_window_merge(&second, w);
             printed_seq = seq;
-            summary_print_second(stdout, &ex, w);
+            if (!o.quiet && seq % windows_per_line == 0) summary_print_second(stdout, &ex, &second);
         }
     }
     pthread_join(thread, NULL);

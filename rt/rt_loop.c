@@ -12,7 +12,7 @@ static void sleep_until(int64_t t_ns)
     }
 }
 
-static void window_reset(loop_window *w)
+void loop_window_reset(loop_window *w)
 {
     timing_stats_reset(&w->period_jitter);
     timing_stats_reset(&w->wakeup);
@@ -22,7 +22,7 @@ static void window_reset(loop_window *w)
     w->seconds = 0.0;
 }
 
-static void window_merge(loop_window *into, const loop_window *w)
+void loop_window_merge(loop_window *into, const loop_window *w)
 {
     timing_stats_merge(&into->period_jitter, &w->period_jitter);
     timing_stats_merge(&into->wakeup, &w->wakeup);
@@ -75,9 +75,9 @@ int rt_loop_run(rt_loop *loop)
     executive *ex = loop->ex;
     const int64_t period = (int64_t)llround(1e9 / ex->p.rate_hz);
     if (loop->window_s <= 0.0) loop->window_s = 1.0;
-    window_reset(&loop->total);
-    window_reset(&loop->window[0]);
-    window_reset(&loop->window[1]);
+    loop_window_reset(&loop->total);
+    loop_window_reset(&loop->window[0]);
+    loop_window_reset(&loop->window[1]);
     loop_window *w = &loop->window[(loop->seq + 1) & 1];
 
     const int64_t t_start = drive_bus_now_ns();
@@ -123,10 +123,10 @@ int rt_loop_run(rt_loop *loop)
         const double elapsed_window = (double)(end - window_start) / 1e9;
         if (elapsed_window >= loop->window_s) {
             w->seconds = elapsed_window;
-            window_merge(&loop->total, w);
+            loop_window_merge(&loop->total, w);
             __atomic_store_n(&loop->seq, loop->seq + 1, __ATOMIC_RELEASE);
             w = &loop->window[(loop->seq + 1) & 1];
-            window_reset(w);
+            loop_window_reset(w);
             window_start = end;
         }
 
@@ -146,7 +146,7 @@ int rt_loop_run(rt_loop *loop)
         }
     }
     w->seconds = (double)(drive_bus_now_ns() - window_start) / 1e9;
-    window_merge(&loop->total, w);
+    loop_window_merge(&loop->total, w);
     loop->exit_status = ex->lc.state == LC_FAULT ? 1 : 0;
     return rc;
 }

@@ -35,6 +35,10 @@ typedef struct rt_loop {
     int exit_status;            /* 0 clean; 1 ended in FAULT */
 } rt_loop;
 
+void loop_window_reset(loop_window *w);
+/* Add the samples and counters of `w` into `into`. */
+void loop_window_merge(loop_window *into, const loop_window *w);
+
 /* Runs on the calling thread until stopped; returns 0 or a negative bus error. */
 int rt_loop_run(rt_loop *loop);
 

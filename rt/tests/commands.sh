@@ -22,11 +22,14 @@ expect_rejected() {  # expect_rejected "reason substring" args...
   echo "$* -> $out"
 }
 
-"$build/plant_ode/irb140-plant" --bus "$bus" -m "$source/models/irb140.yaml" -d "$source/models/irb140-drives.yaml" \
+# both daemons real-time processes when allowed; a busy machine's pauses must not fault the run
+chrt=()
+chrt -f 70 true 2>/dev/null && chrt=(chrt -f 70)
+"${chrt[@]}" "$build/plant_ode/irb140-plant" --bus "$bus" -m "$source/models/irb140.yaml" -d "$source/models/irb140-drives.yaml" \
   --watchdog 500 >"$work/plant.log" 2>&1 &
 pids+=($!)
 sleep 0.3
-"$build/rt/irb140-rt" --bus "$bus" --lcm "$lcm" --priority 0 -q --rate 500 >"$work/rt.log" 2>&1 &
+"$build/rt/irb140-rt" --bus "$bus" --lcm "$lcm" --priority 80 --missing-limit 50 -q --rate 500 >"$work/rt.log" 2>&1 &
 rt_pid=$!
 pids+=($rt_pid)
 sleep 1

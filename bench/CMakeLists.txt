@@ -15,3 +15,9 @@ foreach(src ${IRB140_BENCH_SOURCES})
   list(APPEND IRB140_BENCH_TARGETS ${exe})
 endforeach()
 set(IRB140_BENCH_TARGETS ${IRB140_BENCH_TARGETS} PARENT_SCOPE)
+
+# Against Pinocchio (PyPI `pin`, in a venv under the build tree): off by default.
+option(IRB140_BENCH_PINOCCHIO "Benchmark against Pinocchio (PyPI pin, venv in the build tree)" OFF)
+if(IRB140_BENCH_PINOCCHIO)
+  add_subdirectory(pinocchio)
+endif()

@@ -1,0 +1,269 @@
+#!/usr/bin/env bash
+# System benchmarks: the executive against the OS floor (cyclictest), the plant, the simulator,
+# the daemons' memory, the bus load and the gain search. Prints Markdown tables (the format of
+# docs/performance.md). Needs a Release build (make build) and rt-tests (scripts/deps/bench.txt).
+#
+# Usage: scripts/bench-rt.sh [-b BUILD] [-d SECONDS] [-c CPU] [-p PRIORITY] [-r RATES] [-n REPEATS] [--quick]
+#   -b BUILD     build tree (default: build)
+#   -d SECONDS   length of each latency run (default 10; the thesis program is 18 s long)
+#   -c CPU       CPU of the loop threads, cyclictest's and the executive's (default 1)
+#   -p PRIORITY  SCHED_FIFO priority of both (default 80; the plant gets PRIORITY-10)
+#   -r RATES     control rates in Hz (default "1000 4000")
+#   -n REPEATS   repeats of the simulator and gain-search timings (default 3)
+#   --quick      -d 3 -n 1, for a smoke run
+# Real-time priorities need root or CAP_SYS_NICE; without them the runs go on unprivileged and
+# the report says so. Each run uses its own bus port and LCM port on the loopback.
+set -uo pipefail
+
+here=$(cd "$(dirname "$0")" && pwd)
+top=$(cd "$here/.." && pwd)
+build=build dur=10 cpu=1 prio=80 rates="1000 4000" repeats=3
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    -b) build=$2; shift 2 ;;
+    -d) dur=$2; shift 2 ;;
+    -c) cpu=$2; shift 2 ;;
+    -p) prio=$2; shift 2 ;;
+    -r) rates=$2; shift 2 ;;
+    -n) repeats=$2; shift 2 ;;
+    --quick) dur=3; repeats=1; shift ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    *) echo "bench-rt: unknown argument $1" >&2; exit 2 ;;
+  esac
+done
+[[ "$build" = /* ]] || build="$top/$build"
+plant="$build/plant_ode/irb140-plant" rt="$build/rt/irb140-rt" sim="$build/tools/sim/irb140-sim"
+ident="$build/tools/ident/irb140-ident"
+model="$top/models/irb140.yaml" drives="$top/models/irb140-drives.yaml"
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/bench-rt.XXXXXX")
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done; wait 2>/dev/null; rm -rf "$tmp"; }
+trap cleanup EXIT INT TERM
+port=$((47300 + $$ % 500))
+next_port() { port=$((port + 1)); }
+
+have() { [[ -x "$1" ]]; }
+ct=$(command -v cyclictest || true)
+chrt_ok=0
+if chrt -f 1 true 2>/dev/null; then chrt_ok=1; fi
+
+echo "# System benchmarks ($(date +%F))"
+echo
+echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //'), $(nproc) cores," \
+     "Linux $(uname -r), load average $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "command: scripts/bench-rt.sh -b ${build#$top/} -d $dur -c $cpu -p $prio -r \"$rates\" -n $repeats"
+[[ $chrt_ok = 1 ]] || echo "note: no permission for SCHED_FIFO: latency figures are for normal scheduling"
+echo
+
+# ---- helpers ---------------------------------------------------------------------------------
+# cyclictest histogram (us, count) -> "min avg p99 p99.9 max overruns" (overrun: latency >= period)
+hist_stats() { # file period_us
+  awk -v period="$2" '
+    BEGIN { n = 0; tot = 0; sum = 0; ovf = 0; mx = 0 }
+    /^[0-9]+ [0-9]+$/ { v = $1 + 0; c = $2 + 0; if (c > 0) { val[n] = v; cnt[n] = c; n++; tot += c; sum += v * c } }
+    /Histogram Overflows/ { ovf = $4 + 0 }
+    /Max Latencies/ { mx = $4 + 0 }
+    END {
+      if (tot == 0) { print "- - - - - -"; exit }
+      c = 0; p99 = -1; p999 = -1; over = 0
+      for (i = 0; i < n; i++) {
+        c += cnt[i]
+        if (p99 < 0 && c >= 0.99 * (tot + ovf)) p99 = val[i]
+        if (p999 < 0 && c >= 0.999 * (tot + ovf)) p999 = val[i]
+        if (val[i] >= period) over += cnt[i]
+      }
+      if (p99 < 0) p99 = mx; if (p999 < 0) p999 = mx
+      printf "%d %.1f %d %d %d %d\n", val[0], sum / tot, p99, p999, mx, over + ovf
+    }' "$1"
+}
+# a row of irb140-rt's loop statistics -> "count min mean p99 p99.9 max"
+rt_row() { # file "row label"
+  awk -v lab="$2" 'index($0, lab) == 1 { s = substr($0, length(lab) + 1); print s; exit }' "$1" | awk '{print $1, $2, $3, $4, $5, $6}'
+}
+rt_overruns() { grep -o 'overruns [0-9]*' "$1" | head -1 | awk '{print $2}'; }
+rt_lost() { grep -o 'feedback frames lost [0-9]*' "$1" | head -1 | awk '{print $4}'; }
+rt_final() { grep -m1 '^final state' "$1" | sed 's/^final state //'; }
+median() { sort -g | awk '{a[NR] = $1} END { if (NR == 0) { print "-"; exit } if (NR % 2) print a[(NR + 1) / 2]; else print (a[NR / 2] + a[NR / 2 + 1]) / 2 }'; }
+minmax() { sort -g | awk 'NR == 1 {mn = $1} {mx = $1} END {print mn, mx}'; }
+fifo() { if [[ $chrt_ok = 1 ]]; then chrt -f "$1" "${@:2}"; else "${@:2}"; fi; }
+
+run_cyclictest() { # rate out_hist
+  local interval=$((1000000 / $1))
+  fifo "$prio" "$ct" -m -q -p "$prio" -a "$cpu" -t1 -i "$interval" -D "${dur}s" -h 5000 --histfile="$2" >/dev/null 2>&1
+}
+run_executive() { # rate out_file rss_file_plant rss_file_rt
+  next_port
+  local bus="udp://239.255.40.1:$port" lcm="udpm://239.255.76.67:$((7700 + port % 200))?ttl=0"
+  /usr/bin/time -v -o "$3" chrt -f $((prio - 10)) "$plant" --bus "$bus" -m "$model" -d "$drives" --rate "$1" \
+    --duration $((dur + 5)) >"$2.plant" 2>&1 &
+  local pp=$!
+  pids+=("$pp")
+  sleep 0.5
+  local prio_args=(--priority "$prio")
+  [[ $chrt_ok = 1 ]] || prio_args=(--priority 0)
+  /usr/bin/time -v -o "$4" "$rt" --bus "$bus" --rate "$1" --start --duration "$dur" "${prio_args[@]}" \
+    --cpu "$cpu" --missing-limit 50 -q --lcm "$lcm" >"$2" 2>&1
+  # /usr/bin/time ignores SIGINT: signal the plant itself (time's child, then chrt's exec)
+  local child
+  child=$(pgrep -P "$pp" 2>/dev/null | head -1)
+  [[ -n "$child" ]] && kill -INT "$child" 2>/dev/null
+  wait "$pp" 2>/dev/null
+}
+rss_kib() { grep -m1 'Maximum resident set size' "$1" 2>/dev/null | awk '{print $NF}'; }
+
+# ---- executive vs cyclictest ------------------------------------------------------------------
+echo "## Executive vs cyclictest (wake-up latency, us; ${dur} s per run, CPU $cpu, SCHED_FIFO $prio)"
+echo
+if [[ -z "$ct" ]]; then
+  echo "cyclictest not installed (Debian rt-tests: scripts/setup-deps.sh): skipped"
+elif ! have "$plant" || ! have "$rt"; then
+  echo "irb140-plant or irb140-rt not built in $build: skipped"
+else
+  echo "| rate | run | who | min | avg | p99 | p99.9 | max | overruns | p99.9 ratio exec/cyclictest (goal ≤ 1.2) |"
+  echo "|---|---|---|---|---|---|---|---|---|---|"
+  declare -A io99 comp99 compmax lost final
+  for rate in $rates; do
+    period=$((1000000 / rate))
+    # one after the other
+    run_cyclictest "$rate" "$tmp/ct_$rate.hist"
+    read -r c_min c_avg c_p99 c_p999 c_max c_over < <(hist_stats "$tmp/ct_$rate.hist" "$period")
+    run_executive "$rate" "$tmp/rt_$rate.txt" "$tmp/rss_plant_$rate" "$tmp/rss_rt_$rate"
+    e_min= e_avg= e_p99= e_p999= e_max=
+    read -r _ e_min e_avg e_p99 e_p999 e_max < <(rt_row "$tmp/rt_$rate.txt" "wake-up latency")
+    e_over=$(rt_overruns "$tmp/rt_$rate.txt")
+    ratio=$(awk -v a="$e_p999" -v b="$c_p999" 'BEGIN { if (b > 0 && a != "") printf "%.2f", a / b; else print "-" }')
+    echo "| $rate Hz | alone | cyclictest | $c_min | $c_avg | $c_p99 | $c_p999 | $c_max | $c_over | |"
+    if [[ -z "${e_p999:-}" ]]; then  # the executive refused to run (e.g. the bus-load check)
+      echo "| $rate Hz | alone | executive | did not run: $(head -1 "$tmp/rt_$rate.txt" | sed 's/|/\\|/g') | | | | | | |"
+    else
+      echo "| $rate Hz | alone | executive | $e_min | $e_avg | $e_p99 | $e_p999 | $e_max | ${e_over:--} | $ratio |"
+    fi
+    io99[$rate,alone]=$(rt_row "$tmp/rt_$rate.txt" "I/O (SYNC -> 6 feedback)" | awk '{print $4 " / " $6}')
+    comp99[$rate,alone]=$(rt_row "$tmp/rt_$rate.txt" "compute (update)" | awk '{print $4 " / " $6}')
+    lost[$rate,alone]=$(rt_lost "$tmp/rt_$rate.txt")
+    final[$rate,alone]=$(rt_final "$tmp/rt_$rate.txt")
+    # together, same CPU and priority
+    run_cyclictest "$rate" "$tmp/ctt_$rate.hist" &
+    ctp=$!
+    run_executive "$rate" "$tmp/rtt_$rate.txt" "$tmp/rsst_plant_$rate" "$tmp/rsst_rt_$rate"
+    wait "$ctp"
+    read -r c_min c_avg c_p99 c_p999 c_max c_over < <(hist_stats "$tmp/ctt_$rate.hist" "$period")
+    e_min= e_avg= e_p99= e_p999= e_max=
+    read -r _ e_min e_avg e_p99 e_p999 e_max < <(rt_row "$tmp/rtt_$rate.txt" "wake-up latency")
+    e_over=$(rt_overruns "$tmp/rtt_$rate.txt")
+    ratio=$(awk -v a="$e_p999" -v b="$c_p999" 'BEGIN { if (b > 0 && a != "") printf "%.2f", a / b; else print "-" }')
+    echo "| $rate Hz | together | cyclictest | $c_min | $c_avg | $c_p99 | $c_p999 | $c_max | $c_over | |"
+    if [[ -z "${e_p999:-}" ]]; then
+      echo "| $rate Hz | together | executive | did not run: $(head -1 "$tmp/rtt_$rate.txt" | sed 's/|/\\|/g') | | | | | | |"
+    else
+      echo "| $rate Hz | together | executive | $e_min | $e_avg | $e_p99 | $e_p999 | $e_max | ${e_over:--} | $ratio |"
+    fi
+    io99[$rate,together]=$(rt_row "$tmp/rtt_$rate.txt" "I/O (SYNC -> 6 feedback)" | awk '{print $4 " / " $6}')
+    comp99[$rate,together]=$(rt_row "$tmp/rtt_$rate.txt" "compute (update)" | awk '{print $4 " / " $6}')
+    lost[$rate,together]=$(rt_lost "$tmp/rtt_$rate.txt")
+    final[$rate,together]=$(rt_final "$tmp/rtt_$rate.txt")
+  done
+  echo
+  echo "cyclictest: \`cyclictest -m -q -p $prio -a $cpu -t1 -i PERIOD -D ${dur}s -h 5000\` (1 us buckets);"
+  echo "executive: \`irb140-rt --bus udp://… --rate R --start --duration $dur --priority $prio --cpu $cpu --missing-limit 50\`"
+  echo "against \`chrt -f $((prio - 10)) irb140-plant --bus udp://… --rate R\` (real time). Overruns: cyclictest wake-ups"
+  echo "later than one period; the executive's own overrun count."
+  echo
+  echo "## Executive cycle I/O and compute (us; p99 / max)"
+  echo
+  echo "| rate | run | I/O SYNC → 6 feedback p99 / max (goal p99 ≤ 100 at 1 kHz) | compute (controller + trajectory) p99 / max | feedback frames lost | final state |"
+  echo "|---|---|---|---|---|---|"
+  for rate in $rates; do
+    for run in alone together; do
+      echo "| $rate Hz | $run | ${io99[$rate,$run]:--} | ${comp99[$rate,$run]:--} | ${lost[$rate,$run]:--} | ${final[$rate,$run]:--} |"
+    done
+  done
+  echo
+  echo "## Peak RSS of the daemons (KiB, /usr/bin/time -v, the runs above)"
+  echo
+  echo "| rate | irb140-plant | irb140-rt |"
+  echo "|---|---|---|"
+  for rate in $rates; do
+    echo "| $rate Hz | $(rss_kib "$tmp/rss_plant_$rate") | $(rss_kib "$tmp/rss_rt_$rate") |"
+  done
+fi
+echo
+
+# ---- plant real-time factor in lockstep -------------------------------------------------------
+echo "## ODE plant real-time factor in lockstep (no bus; \`irb140-plant --bench 20 --profile P --rate 1000 --inner-step 1e-4\`)"
+echo
+if have "$plant"; then
+  echo "| profile | real-time factor, median (min–max) of $repeats | target |"
+  echo "|---|---|---|"
+  for prof in ideal realistic; do
+    vals=()
+    for ((k = 0; k < repeats; ++k)); do
+      out=$("$plant" --bench 20 --profile "$prof" --rate 1000 --inner-step 1e-4 --q0 0,-10,20,0,30,0 \
+              -m "$model" -d "$drives" 2>&1)
+      v=$(grep -io 'real-time factor[^0-9]*[0-9.]*' <<<"$out" | grep -o '[0-9.]*$' | head -1)
+      [[ -n "$v" ]] && vals+=("$v")
+    done
+    if [[ ${#vals[@]} -gt 0 ]]; then
+      med=$(printf '%s\n' "${vals[@]}" | median); read -r mn mx < <(printf '%s\n' "${vals[@]}" | minmax)
+      echo "| $prof | $med ($mn–$mx) | $([[ $prof = ideal ]] && echo '≥ 50' || echo '') |"
+    else
+      echo "| $prof | (no real-time factor in the output: $(head -c 120 <<<"$out" | tr '\n' ' ')) | |"
+    fi
+  done
+else
+  echo "irb140-plant not built: skipped"
+fi
+echo
+
+# ---- offline simulator and gain search --------------------------------------------------------
+echo "## Offline simulator (\`irb140-sim -q\`, thesis trajectory 20 s at 1 kHz, RK4 ×2) and gain search"
+echo
+if have "$sim"; then
+  echo "| run | wall time [s], median (min–max) of $repeats | speed | peak RSS [KiB] |"
+  echo "|---|---|---|---|"
+  for ctrl in ctc pid; do
+    ts=(); rss=""
+    for ((k = 0; k < repeats; ++k)); do
+      /usr/bin/time -f '%e %M' -o "$tmp/simtime" "$sim" -q -c "$ctrl" >/dev/null 2>&1
+      read -r t m <"$tmp/simtime"; ts+=("$t"); rss=$m
+    done
+    med=$(printf '%s\n' "${ts[@]}" | median); read -r mn mx < <(printf '%s\n' "${ts[@]}" | minmax)
+    speed=$(awk -v t="$med" 'BEGIN { if (t > 0) printf "%.0f× real time", 20 / t; else print "< 0.01 s" }')
+    echo "| $ctrl, whole program | $med ($mn–$mx) | $speed | $rss |"
+  done
+  for jobs in 1 2; do
+    ts=()
+    for ((k = 0; k < repeats; ++k)); do
+      /usr/bin/time -f '%e %M' -o "$tmp/srch" "$sim" --search omega --grid 25:300:12 -j "$jobs" >/dev/null 2>&1
+      read -r t m <"$tmp/srch"; ts+=("$t")
+    done
+    med=$(printf '%s\n' "${ts[@]}" | median); read -r mn mx < <(printf '%s\n' "${ts[@]}" | minmax)
+    thr=$(awk -v t="$med" 'BEGIN { if (t > 0) printf "%.1f runs/s", 12 / t; else print "-" }')
+    echo "| gain search, 12 CTC runs, $jobs process(es) | $med ($mn–$mx) | $thr | |"
+  done
+else
+  echo "irb140-sim not built: skipped"
+fi
+echo
+
+# ---- identification ---------------------------------------------------------------------------
+echo "## Identification (60 s of 1 kHz data)"
+echo
+if have "$ident"; then
+  echo "irb140-ident is built; its per-stage timing is not wired into this script yet:"
+  echo "run \`$ident --help\`."
+else
+  echo "not yet available (no tools/ident build)"
+fi
+echo
+
+# ---- bus load ---------------------------------------------------------------------------------
+echo "## Bus load (\`bench-busload\`)"
+echo
+if have "$build/bench/bench-busload"; then
+  echo '```'
+  "$build/bench/bench-busload" | tail -n +3
+  echo '```'
+else
+  echo "bench-busload not built: skipped"
+fi

@@ -178,11 +178,11 @@ static int speed(pctx *c, const yaml_node_t *n, const char *key, double *out)
 }
 
 enum { M_TYPE, M_NAME, M_TO, M_VIA, M_CENTRE, M_NORMAL, M_ANGLE, M_DURATION, M_TIME, M_SPEED,
-       M_ROT, M_JSPEED, M_PROFILE, M_ACCEL, M_JERK, M_ZONE, M_COUNT };
+       M_ROT, M_JSPEED, M_PROFILE, M_ACCEL, M_JERK, M_ZONE, M_FREQ, M_PERIODS, M_FA, M_FB, M_COUNT };
 static const char *const move_keys[M_COUNT] = {"type", "name", "to", "via", "centre", "normal",
                                                "angle", "duration", "time", "speed", "rot_speed",
                                                "joint_speed", "profile", "accel_fraction",
-                                               "jerk_fraction", "zone"};
+                                               "jerk_fraction", "zone", "frequency", "periods", "a", "b"};
 
 /* Keys shared by a move and `defaults`: timing and profile. */
 static int timing(pctx *c, yaml_node_t **v, const char *path, irb140_move *mv)
@@ -228,6 +228,61 @@ static int timing(pctx *c, yaml_node_t **v, const char *path, irb140_move *mv)
     return IRB140_OK;
 }
 
+/* Fourier coefficients: a sequence of 6 sequences (one per joint) of H numbers each. */
+static int coefficients(pctx *c, const yaml_node_t *n, const char *key, int *harmonics,
+                        double out[IRB140_MAX_DOF][IRB140_FOURIER_MAX_HARMONICS])
+{
+    char k[140];
+    if (n->type != YAML_SEQUENCE_NODE || (int)(n->data.sequence.items.top - n->data.sequence.items.start) != 6)
+        return fail(c, IRB140_E_PARSE, n, key, "expected a sequence of 6 rows (one per joint) of coefficients");
+    for (int i = 0; i < 6; ++i) {
+        const yaml_node_t *row = yaml_document_get_node(c->doc, n->data.sequence.items.start[i]);
+        keyf(k, sizeof k, "%s[%d]", key, i);
+        if (row->type != YAML_SEQUENCE_NODE)
+            return fail(c, IRB140_E_PARSE, row, k, "expected a sequence of 1 to %d numbers", IRB140_FOURIER_MAX_HARMONICS);
+        const int h = (int)(row->data.sequence.items.top - row->data.sequence.items.start);
+        if (h < 1 || h > IRB140_FOURIER_MAX_HARMONICS)
+            return fail(c, IRB140_E_RANGE, row, k, "%d harmonics, expected 1 to %d", h, IRB140_FOURIER_MAX_HARMONICS);
+        if (*harmonics && h != *harmonics)
+            return fail(c, IRB140_E_PARSE, row, k, "%d harmonics, but other rows have %d", h, *harmonics);
+        *harmonics = h;
+        int rc = vector(c, row, k, h, c->angle, out[i]);
+        if (rc) return rc;
+    }
+    return IRB140_OK;
+}
+
+static int parse_fourier(pctx *c, yaml_node_t *n, yaml_node_t **v, const char *path, irb140_move *mv)
+{
+    char k[140];
+    int rc;
+    for (int i = 0; i < M_COUNT; ++i)
+        if (v[i] && i != M_TYPE && i != M_NAME && i != M_FREQ && i != M_PERIODS && i != M_FA && i != M_FB)
+            return fail(c, IRB140_E_PARSE, v[i], path, "Fourier takes only name, frequency, periods, a and b (not '%s')",
+                        move_keys[i]);
+    if (!v[M_FREQ] || !v[M_FA] || !v[M_FB]) return fail(c, IRB140_E_PARSE, n, path, "Fourier needs frequency, a and b");
+    irb140_fourier *f = &mv->fourier;
+    keyf(k, sizeof k, "%s.frequency", path);
+    if ((rc = number(c, v[M_FREQ], k, 1.0, &f->frequency))) return rc;
+    if (!(f->frequency > 0.0)) return fail(c, IRB140_E_RANGE, v[M_FREQ], k, "frequency must be > 0 (Hz)");
+    f->periods = 1;
+    if (v[M_PERIODS]) {
+        double p;
+        keyf(k, sizeof k, "%s.periods", path);
+        if ((rc = number(c, v[M_PERIODS], k, 1.0, &p))) return rc;
+        if (!(p >= 1.0 && p <= 1000.0) || p != floor(p))
+            return fail(c, IRB140_E_RANGE, v[M_PERIODS], k, "periods must be a whole number in 1..1000");
+        f->periods = (int)p;
+    }
+    int h = 0;
+    keyf(k, sizeof k, "%s.a", path);
+    if ((rc = coefficients(c, v[M_FA], k, &h, f->a))) return rc;
+    keyf(k, sizeof k, "%s.b", path);
+    if ((rc = coefficients(c, v[M_FB], k, &h, f->b))) return rc;
+    f->harmonics = h;
+    return IRB140_OK;
+}
+
 static int parse_move(pctx *c, yaml_node_t *n, int idx, const irb140_move *defaults, irb140_move *mv)
 {
     char path[32], k[140];
@@ -235,14 +290,17 @@ static int parse_move(pctx *c, yaml_node_t *n, int idx, const irb140_move *defau
     yaml_node_t *v[M_COUNT];
     int rc = fields(c, n, path, move_keys, M_COUNT, 1u << M_TYPE, v);
     if (rc) return rc;
-    static const char *const types[] = {"", "MoveJ", "MoveL", "MoveC", "Circle", "WaitTime"};
+    static const char *const types[] = {"", "MoveJ", "MoveL", "MoveC", "Circle", "WaitTime", "Fourier"};
     const char *ty = scalar(v[M_TYPE]);
     int type = 0;
-    for (int i = 1; i <= 5; ++i)
+    for (int i = 1; i <= 6; ++i)
         if (ty && !strcmp(ty, types[i])) type = i;
     keyf(k, sizeof k, "%s.type", path);
-    if (!type) return fail(c, IRB140_E_PARSE, v[M_TYPE], k, "type must be MoveJ, MoveL, MoveC, Circle or WaitTime");
-    if (type == IRB140_MOVE_WAIT) {
+    if (!type) return fail(c, IRB140_E_PARSE, v[M_TYPE], k, "type must be MoveJ, MoveL, MoveC, Circle, WaitTime or Fourier");
+    if (type != IRB140_MOVE_FOURIER)
+        for (int i = M_FREQ; i <= M_FB; ++i)
+            if (v[i]) return fail(c, IRB140_E_PARSE, v[i], path, "only Fourier takes frequency, periods, a and b");
+    if (type == IRB140_MOVE_WAIT || type == IRB140_MOVE_FOURIER) {
         irb140_move_init(mv, type);
     } else {
         *mv = *defaults;
@@ -257,6 +315,7 @@ static int parse_move(pctx *c, yaml_node_t *n, int idx, const irb140_move *defau
                         (int)sizeof mv->name - 1);
         snprintf(mv->name, sizeof mv->name, "%s", s);
     }
+    if (type == IRB140_MOVE_FOURIER) return parse_fourier(c, n, v, path, mv);
     if (type == IRB140_MOVE_WAIT) mv->duration = 0.0;
     if ((rc = timing(c, v, path, mv))) return rc;
     /* which geometry keys each type takes */

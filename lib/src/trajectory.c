@@ -104,6 +104,10 @@ static int cartesian(const irb140_trajectory *tr, int k, const irb140_model *m, 
         }
         return IRB140_OK;
     }
+    if (seg->type == IRB140_MOVE_FOURIER) {
+        if (!m || !d) return IRB140_E_INVAL;
+        return irb140_internal_fourier_eval(seg, m, d, tau, quat_prev ? quat_prev : seg->quat0, out);
+    }
     irb140_time_scaling_eval(&seg->ts, tau, out->s);
     if (seg->type == IRB140_MOVE_J) {
         if (!m || !d) return IRB140_E_INVAL;
@@ -235,6 +239,7 @@ static int target_pose(const irb140_model *m, irb140_data *d, const irb140_targe
 /* Duration of a moving segment from its speeds (0 when nothing constrains it). */
 static double segment_time(const irb140_model *m, const irb140_move *mv, const irb140_segment *seg)
 {
+    if (mv->type == IRB140_MOVE_FOURIER) return mv->fourier.periods / mv->fourier.frequency;
     if (mv->duration > 0.0) return mv->duration;
     const double f = irb140_time_scaling_peak_factor(mv->profile, mv->accel_fraction, mv->jerk_fraction);
     double T = 0.0;
@@ -331,6 +336,9 @@ int irb140_trajectory_build(const irb140_model *m, const irb140_program *prog,
             irb140_internal_slerp_setup(seg, pose + 3, pose + 3);
             if (!(mv->duration > 0.0)) { rc = IRB140_E_INVAL; what = "WaitTime needs a duration > 0"; }
             break;
+        case IRB140_MOVE_FOURIER:
+            rc = irb140_internal_fourier_setup(seg, &mv->fourier, m->dof, pose, &what);
+            break;
         case IRB140_MOVE_J:
             if (mv->to.kind == IRB140_TARGET_JOINTS) {
                 if (!all_finite(mv->to.q, 6)) { rc = IRB140_E_NONFINITE; what = "target joints not finite"; break; }
@@ -383,8 +391,9 @@ int irb140_trajectory_build(const irb140_model *m, const irb140_program *prog,
         if (!(T > 0.0) || !isfinite(T))
             return move_error(v, err, prog, n, i, IRB140_E_INVAL,
                               "%s: needs a duration > 0 or a speed (and a path to move along)", seg->name);
-        rc = irb140_time_scaling_init(&seg->ts, mv->type == IRB140_MOVE_WAIT ? IRB140_PROFILE_PULSE : mv->profile,
-                                      T, mv->accel_fraction, mv->jerk_fraction);
+        const int plain = mv->type == IRB140_MOVE_WAIT || mv->type == IRB140_MOVE_FOURIER;
+        rc = irb140_time_scaling_init(&seg->ts, plain ? IRB140_PROFILE_PULSE : mv->profile, T,
+                                      plain ? 0.0 : mv->accel_fraction, plain ? 0.0 : mv->jerk_fraction);
         if (rc)
             return move_error(v, err, prog, n, i, rc,
                               "%s: invalid profile, or accel/jerk fraction outside (0, 0.5]", seg->name);

@@ -39,6 +39,13 @@ int irb140_internal_movej_eval(const irb140_segment *seg, const irb140_model *mo
                                irb140_data *data, const double s[3], const double quat_prev[4],
                                irb140_traj_sample *out);
 
+/* segment_fourier.c: Fourier (excitation) segments; `what` receives the reason of a failure. */
+int irb140_internal_fourier_setup(irb140_segment *seg, const irb140_fourier *f, int dof,
+                                  const double pose[7], const char **what);
+int irb140_internal_fourier_eval(const irb140_segment *seg, const irb140_model *model,
+                                 irb140_data *data, double tau, const double quat_prev[4],
+                                 irb140_traj_sample *out);
+
 /* trajectory.c: full sample of segment k at local time tau. */
 int irb140_internal_segment_sample(const irb140_trajectory *tr, int k, const irb140_model *model,
                                    irb140_data *data, double tau, irb140_traj_cursor *cur,

@@ -29,6 +29,14 @@
  *          ω̇ = θ·s̈·u, quaṫ = ½ [0, ω] ⊗ quat, quaẗ = ½ [0, ω̇] ⊗ quat + ½ [0, ω] ⊗ quaṫ.
  *   MoveJ  q(s) = q0 + s·(q1 − q0); the pose and its derivatives follow from FK,
  *          ṗ = J q̇ and p̈ = J q̈ + J̇ q̇.
+ *   Fourier (excitation, Swevers' finite Fourier series; τ = t − t0, ω = 2π·frequency,
+ *          H = harmonics, q_s the joints at the segment's start):
+ *            q_i(τ)  = q_s,i + Σ_k [ a_ik/(kω)·sin(kωτ) − b_ik/(kω)·(cos(kωτ) − 1) ]
+ *            q̇_i(τ)  = Σ_k [ a_ik·cos(kωτ) + b_ik·sin(kωτ) ]
+ *            q̈_i(τ)  = Σ_k kω·[ −a_ik·sin(kωτ) + b_ik·cos(kωτ) ]
+ *          for `periods` whole periods (T = periods/frequency). It starts and ends at rest
+ *          at q_s, which the build checks: Σ_k a_ik = 0 and Σ_k k·b_ik = 0 for every joint
+ *          (within 1e-9 rad/s). Pose and derivatives from FK as for MoveJ; s = τ/T.
  * Quaternion signs are continuous over the whole trajectory (each segment starts with the
  * previous segment's end quaternion; FK-derived quaternions use irb140_quat_make_continuous).
  *
@@ -57,6 +65,8 @@ extern "C" {
 #define IRB140_TRAJ_MAX_SEGMENTS 64
 /** Length of move/segment names, NUL included. */
 #define IRB140_TRAJ_NAME 32
+/** Largest number of harmonics of a Fourier (excitation) move. */
+#define IRB140_FOURIER_MAX_HARMONICS 6
 
 /* ---- time scaling ------------------------------------------------------------------ */
 
@@ -97,8 +107,25 @@ typedef enum irb140_move_type {
     IRB140_MOVE_L = 2,      /**< straight line + slerp to a target          */
     IRB140_MOVE_C = 3,      /**< arc through `via` to a target + slerp      */
     IRB140_MOVE_CIRCLE = 4, /**< arc of `angle` about `centre`, axis `normal` */
-    IRB140_MOVE_WAIT = 5    /**< hold for `duration`                        */
+    IRB140_MOVE_WAIT = 5,   /**< hold for `duration`                        */
+    IRB140_MOVE_FOURIER = 6 /**< joint-space finite Fourier series (excitation) */
 } irb140_move_type;
+
+/** Coefficients of a Fourier move (see the top of this file); fixed size. */
+typedef struct irb140_fourier {
+    double frequency;  /**< Hz, base frequency f = ω/2π, > 0                     */
+    int periods;       /**< whole periods to run, >= 1                          */
+    int harmonics;     /**< H, 1..IRB140_FOURIER_MAX_HARMONICS                  */
+    double a[IRB140_MAX_DOF][IRB140_FOURIER_MAX_HARMONICS]; /**< rad/s, cosine terms of q̇ */
+    double b[IRB140_MAX_DOF][IRB140_FOURIER_MAX_HARMONICS]; /**< rad/s, sine terms of q̇   */
+} irb140_fourier;
+
+/**
+ * Joints, rates and accelerations of a Fourier series at local time tau from q_start
+ * (the equations at the top of this file); any output may be NULL. `dof` joints.
+ */
+void irb140_fourier_eval(const irb140_fourier *f, int dof, const double *q_start, double tau,
+                         double *q, double *qd, double *qdd);
 
 typedef enum irb140_target_kind {
     IRB140_TARGET_JOINTS = 1, /**< q (rad), like RAPID's jointtarget          */
@@ -129,6 +156,7 @@ typedef struct irb140_move {
     int profile;                 /**< irb140_profile                                     */
     double accel_fraction;       /**< 0 = profile default                                */
     double jerk_fraction;        /**< 0 = profile default                                */
+    irb140_fourier fourier;      /**< Fourier: the series (duration = periods/frequency) */
 } irb140_move;
 
 /** A program: start target and moves (the in-memory form of docs/trajectory-program.md). */
@@ -173,6 +201,7 @@ typedef struct irb140_segment {
     double length;                 /**< TCP path length, m                   */
     double q0[IRB140_MAX_DOF];     /**< rad, joints at the start             */
     double q1[IRB140_MAX_DOF];     /**< rad, joints at the end               */
+    irb140_fourier fourier;        /**< Fourier segments: the series (from q0) */
 } irb140_segment;
 
 typedef struct irb140_trajectory {
@@ -275,8 +304,8 @@ int irb140_trajectory_sample(const irb140_trajectory *traj, const irb140_model *
 
 /**
  * Only the Cartesian reference (t, segment, s, pose, pose_d, pose_dd, twist, accel) at t;
- * q, qd, qdd are set only for MoveJ and WaitTime segments (else left as they were).
- * `model`/`data` are needed for MoveJ segments (FK). `quat_prev` (may be NULL) is used
+ * q, qd, qdd are set only for MoveJ, Fourier and WaitTime segments (else left as they were).
+ * `model`/`data` are needed for MoveJ and Fourier segments (FK). `quat_prev` (may be NULL) is used
  * for the sign of FK-derived quaternions.
  */
 int irb140_trajectory_cartesian(const irb140_trajectory *traj, const irb140_model *model,

@@ -1,0 +1,62 @@
+# irb140-ident: identification of the dynamic parameters (docs/identification.md).
+# The only part of the project that links Ceres.
+find_package(Ceres REQUIRED)
+if(NOT TARGET irb140_lcm)
+  message(STATUS "irb140-ident: no LCM types (lcm_types/), skipped")
+  return()
+endif()
+add_library(irb140_ident_core STATIC filter.cpp logio.cpp ident.cpp refine.cpp excite.cpp)
+target_include_directories(irb140_ident_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(irb140_ident_core PUBLIC irb140 irb140_lcm Ceres::ceres Eigen3::Eigen)
+target_compile_definitions(irb140_ident_core PUBLIC _POSIX_C_SOURCE=200809L)
+add_executable(irb140-ident main.cpp)
+target_link_libraries(irb140-ident PRIVATE irb140_ident_core)
+install(TARGETS irb140-ident RUNTIME DESTINATION bin)
+
+if(IRB140_BUILD_TESTS)
+  add_executable(test_ident_filter test_filter.cpp)
+  target_link_libraries(test_ident_filter PRIVATE irb140_ident_core)
+  add_test(NAME ident.filter COMMAND test_ident_filter)
+endif()
+
+if(IRB140_BUILD_TESTS)
+  set(_t ${PROJECT_SOURCE_DIR}/trajectories)
+  set(_m ${PROJECT_SOURCE_DIR}/models)
+  set(_id $<TARGET_FILE:irb140-ident>)
+  set(_w ${CMAKE_CURRENT_BINARY_DIR})
+  # synthetic logs (offline simulator, ideal drives: noise-free but for encoder quantisation)
+  add_test(NAME ident.synth-ideal COMMAND irb140-ident synth -P ${_t}/excitation.yaml -o ${_w}/ideal.lcm)
+  set_tests_properties(ident.synth-ideal PROPERTIES FIXTURES_SETUP ident_ideal)
+  # base parameters within 0.5 % of the truth; every link physically consistent (the model is validated on save)
+  add_test(NAME ident.recovery-ideal COMMAND sh -c "rm -f \"$2\" && \"$1\" identify \"$3\" --truth-model \"$4\" --max-base-error 0.5 -o \"$2\" --csv \"$2.csv\" && test -s \"$2\""
+           sh ${_id} ${_w}/ideal-identified.yaml ${_w}/ideal.lcm ${_m}/irb140.yaml)
+  set_tests_properties(ident.recovery-ideal PROPERTIES FIXTURES_REQUIRED ident_ideal PASS_REGULAR_EXPRESSION "time per stage")
+  # the identified model reproduces the torques of a second trajectory
+  add_test(NAME ident.synth-validation COMMAND irb140-ident synth -P ${_t}/validation.yaml -o ${_w}/ideal-val.lcm --seed 5)
+  set_tests_properties(ident.synth-validation PROPERTIES FIXTURES_SETUP ident_val)
+  add_test(NAME ident.validate-ideal COMMAND irb140-ident validate ${_w}/ideal-val.lcm --model ${_w}/ideal-identified.yaml)
+  set_tests_properties(ident.validate-ideal PROPERTIES FIXTURES_REQUIRED "ident_ideal;ident_val" DEPENDS ident.recovery-ideal
+                       PASS_REGULAR_EXPRESSION "mean relative error")
+  # bad input: each is an error naming the problem, and no model file is written
+  function(ident_bad name regex)
+    string(REPLACE ";" " " faults "${ARGN}")
+    add_test(NAME ident.bad-${name}
+             COMMAND sh -c "rm -f \"$2\"; \"$1\" synth -P \"$3\" -o \"$2.lcm\" ${faults} >/dev/null || exit 1; \"$1\" identify \"$2.lcm\" -o \"$2\" && exit 1; test ! -e \"$2\" && echo no-model-written-ok"
+                     sh ${_id} ${_w}/bad-${name}.yaml ${_t}/excitation.yaml)
+    set_tests_properties(ident.bad-${name} PROPERTIES PASS_REGULAR_EXPRESSION "${regex}.*no-model-written-ok")
+  endfunction()
+  ident_bad(channel "no messages on channel IRB140_JOINT_STATE.*channels present: OTHER" --synth-channel OTHER)
+  ident_bad(short "too short" --stop-at 2)
+  ident_bad(gap "gap in the data" --gap-at 4)
+  ident_bad(nonfinite "non-finite sample: torque\\[3\\]" --nan-at 3)
+  add_test(NAME ident.bad-rank
+           COMMAND sh -c "rm -f \"$2\"; \"$1\" synth -P \"$3\" -o \"$2.lcm\" >/dev/null || exit 1; \"$1\" identify \"$2.lcm\" -o \"$2\" && exit 1; test ! -e \"$2\" && echo no-model-written-ok"
+                   sh ${_id} ${_w}/bad-rank.yaml ${_t}/thesis.yaml)
+  set_tests_properties(ident.bad-rank PROPERTIES PASS_REGULAR_EXPRESSION "does not excite.*rank [0-9]+ of [0-9]+.*condition number.*no-model-written-ok")
+  add_test(NAME ident.bad-missing-file COMMAND irb140-ident identify no/such/file.lcm)
+  set_tests_properties(ident.bad-missing-file PROPERTIES WILL_FAIL TRUE)
+  # the optimiser writes a program that the trajectory check accepts
+  add_test(NAME ident.excite COMMAND irb140-ident excite --out ${_w}/excite-test.yaml --starts 1 --iterations 5
+           -d ${_m}/irb140-drives.yaml -p realistic)
+  set_tests_properties(ident.excite PROPERTIES PASS_REGULAR_EXPRESSION "condition number")
+endif()

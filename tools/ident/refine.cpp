@@ -1,0 +1,273 @@
+// Ceres refinement of the full parameter set with a physically consistent parametrisation:
+// per link the log-Cholesky factor of the 4×4 pseudo-inertia (Rucker & Wensing 2022),
+//   J = [[Σ, h], [hᵀ, m]] = U Uᵀ,  U = e^α [[e^d1, s12, s13, t1], [0, e^d2, s23, t2],
+//                                         [0, 0, e^d3, t3], [0, 0, 0, 1]],
+//   Σ = ½ tr(I) 1 − I  (I about the link frame's origin), so J ≻ 0 for every θ ∈ R¹⁰:
+//   positive mass, positive-definite inertia and the triangle inequalities hold;
+// drive terms (armature, viscous, Coulomb) bounded below by 0.
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include "ident.hpp"
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wshadow"
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#endif
+#include <ceres/ceres.h>
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
+
+namespace ident {
+
+template <typename T> static void theta_to_pi(const T *th, T *pi)
+{
+    using std::exp;
+    const T e = exp(th[0]);
+    T U[4][4];
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) U[r][c] = T(0.0);
+    U[0][0] = exp(th[1]); U[1][1] = exp(th[2]); U[2][2] = exp(th[3]);
+    U[0][1] = th[4]; U[1][2] = th[5]; U[0][2] = th[6];
+    U[0][3] = th[7]; U[1][3] = th[8]; U[2][3] = th[9]; U[3][3] = T(1.0);
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) U[r][c] *= e;
+    T J[4][4];
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) {
+            T s = T(0.0);
+            for (int k = 0; k < 4; ++k) s += U[r][k] * U[c][k];
+            J[r][c] = s;
+        }
+    const T tr = J[0][0] + J[1][1] + J[2][2];
+    pi[0] = J[3][3];
+    pi[1] = J[0][3]; pi[2] = J[1][3]; pi[3] = J[2][3];
+    pi[4] = tr - J[0][0]; // Ixx
+    pi[5] = -J[0][1];     // Ixy
+    pi[6] = -J[0][2];     // Ixz
+    pi[7] = tr - J[1][1]; // Iyy
+    pi[8] = -J[1][2];     // Iyz
+    pi[9] = tr - J[2][2]; // Izz
+}
+
+// θ of a link's π (pseudo-inertia made positive definite by a small margin if needed).
+static void pi_to_theta(const double *pi, double *th)
+{
+    Eigen::Matrix3d I;
+    I << pi[4], pi[5], pi[6], pi[5], pi[7], pi[8], pi[6], pi[8], pi[9];
+    Eigen::Matrix4d J = Eigen::Matrix4d::Zero();
+    J.topLeftCorner<3, 3>() = 0.5 * I.trace() * Eigen::Matrix3d::Identity() - I;
+    J(0, 3) = J(3, 0) = pi[1];
+    J(1, 3) = J(3, 1) = pi[2];
+    J(2, 3) = J(3, 2) = pi[3];
+    J(3, 3) = std::max(pi[0], 1e-6);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> es(J);
+    const double floor = 1e-6 * std::max(1e-9, es.eigenvalues().maxCoeff());
+    if (es.eigenvalues().minCoeff() < floor) {
+        Eigen::Vector4d ev = es.eigenvalues().cwiseMax(floor);
+        J = es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
+    }
+    Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
+    for (int i = 0; i < 4; ++i) P(i, 3 - i) = 1.0;
+    const Eigen::Matrix4d L = (P * J * P).llt().matrixL();
+    Eigen::Matrix4d U = P * L * P;
+    const double u33 = U(3, 3);
+    U /= u33;
+    th[0] = std::log(u33);
+    th[1] = std::log(U(0, 0)); th[2] = std::log(U(1, 1)); th[3] = std::log(U(2, 2));
+    th[4] = U(0, 1); th[5] = U(1, 2); th[6] = U(0, 2);
+    th[7] = U(0, 3); th[8] = U(1, 3); th[9] = U(2, 3);
+}
+
+// π_j(θ_j) and ∂π_j/∂θ_j for the six links, recomputed only when θ changes.
+struct LinkCache {
+    double theta[6][10];
+    double pi[6][10];
+    double jac[6][10][10];
+    bool valid[6] = {false, false, false, false, false, false};
+    void update(int j, const double *th)
+    {
+        if (valid[j] && !std::memcmp(th, theta[j], sizeof theta[j])) return;
+        using Jet = ceres::Jet<double, 10>;
+        Jet t[10], p[10];
+        for (int k = 0; k < 10; ++k) t[k] = Jet(th[k], k);
+        theta_to_pi(t, p);
+        for (int r = 0; r < 10; ++r) {
+            pi[j][r] = p[r].a;
+            for (int c = 0; c < 10; ++c) jac[j][r][c] = p[r].v[c];
+        }
+        std::memcpy(theta[j], th, sizeof theta[j]);
+        valid[j] = true;
+    }
+};
+
+// One equation: w·(c·π − b), c = (A_row G) over the 78 full parameters.
+class RowCost : public ceres::SizedCostFunction<1, 10, 10, 10, 10, 10, 10, 18> {
+public:
+    RowCost(const double *c, double b, double w, LinkCache *cache) : c_(c), b_(b), w_(w), cache_(cache) {}
+    bool Evaluate(double const *const *x, double *res, double **jac) const override
+    {
+        double r = -b_;
+        for (int j = 0; j < 6; ++j) {
+            cache_->update(j, x[j]);
+            for (int k = 0; k < 10; ++k) r += c_[10 * j + k] * cache_->pi[j][k];
+        }
+        for (int k = 0; k < 18; ++k) r += c_[60 + k] * x[6][k];
+        res[0] = w_ * r;
+        if (jac) {
+            for (int j = 0; j < 6; ++j)
+                if (jac[j])
+                    for (int col = 0; col < 10; ++col) {
+                        double s = 0.0;
+                        for (int k = 0; k < 10; ++k) s += c_[10 * j + k] * cache_->jac[j][k][col];
+                        jac[j][col] = w_ * s;
+                    }
+            if (jac[6])
+                for (int k = 0; k < 18; ++k) jac[6][k] = w_ * c_[60 + k];
+        }
+        return true;
+    }
+
+private:
+    const double *c_;
+    double b_, w_;
+    LinkCache *cache_;
+};
+
+struct LinkPrior {
+    double p0[10], w[10];
+    template <typename T> bool operator()(const T *th, T *r) const
+    {
+        T pi[10];
+        theta_to_pi(th, pi);
+        for (int k = 0; k < 10; ++k) r[k] = (pi[k] - p0[k]) * w[k];
+        return true;
+    }
+};
+
+struct DrivePrior {
+    double p0[18], w[18];
+    template <typename T> bool operator()(const T *d, T *r) const
+    {
+        for (int k = 0; k < 18; ++k) r[k] = (d[k] - p0[k]) * w[k];
+        return true;
+    }
+};
+
+static double prior_scale(int j, double v)
+{
+    static const double link_floor[10] = {1.0, 0.1, 0.1, 0.1, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01};
+    static const double drive_floor[3] = {0.1, 1.0, 1.0};
+    const double f = j < 60 ? link_floor[j % 10] : drive_floor[(j - 60) % 3];
+    return std::max(std::fabs(v), f);
+}
+
+bool refine(const BaseParams &bp, const Stack &st, const WlsResult &w, const irb140_model &nominal,
+            const Options &o, RefineResult &out, std::string &err)
+{
+    out = RefineResult();
+    const int rows = (int)st.A.rows();
+    // c_row = A_row · G (78)
+    const Eigen::MatrixXd C = st.A * bp.G; // rows × 78
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Cr = C;
+    const Eigen::VectorXd pi0 = params_of(nominal);
+    double theta[6][10], drive[18];
+    for (int j = 0; j < 6; ++j) pi_to_theta(pi0.data() + 10 * j, theta[j]);
+    for (int k = 0; k < 18; ++k) {
+        drive[k] = 0.0;
+        const int full = 60 + k;
+        for (int b = 0; b < bp.rank; ++b)
+            if (bp.base[(size_t)b] == full && bp.K.row(b).cwiseAbs().sum() == 0.0) drive[k] = std::max(0.0, w.beta(b));
+    }
+    LinkCache cache;
+    ceres::Problem::Options po;
+    std::vector<double *> blocks = {theta[0], theta[1], theta[2], theta[3], theta[4], theta[5], drive};
+    ceres::LossFunction *loss = o.huber > 0.0 ? new ceres::HuberLoss(o.huber) : nullptr;
+    if (loss) {
+        // one shared loss object: Ceres must not delete it per block
+        po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    }
+    std::unique_ptr<ceres::LossFunction> loss_owner(loss);
+    ceres::Problem prob2(po);
+    for (int k = 0; k < rows; ++k)
+        prob2.AddResidualBlock(new RowCost(Cr.data() + (size_t)k * NP, st.b(k), 1.0 / w.sigma[st.joint[(size_t)k]], &cache),
+                               loss, blocks);
+    out.prior_std.resize(NP);
+    const double sp = std::sqrt(o.prior);
+    for (int j = 0; j < 6; ++j) {
+        auto *lp = new LinkPrior;
+        for (int k = 0; k < 10; ++k) {
+            lp->p0[k] = pi0(10 * j + k);
+            const double s = prior_scale(10 * j + k, pi0(10 * j + k));
+            lp->w[k] = sp / s;
+            out.prior_std(10 * j + k) = s / sp;
+        }
+        prob2.AddResidualBlock(new ceres::AutoDiffCostFunction<LinkPrior, 10, 10>(lp), nullptr, theta[j]);
+    }
+    {
+        auto *dp = new DrivePrior;
+        for (int k = 0; k < 18; ++k) {
+            dp->p0[k] = pi0(60 + k);
+            const double s = prior_scale(60 + k, pi0(60 + k));
+            dp->w[k] = sp / s;
+            out.prior_std(60 + k) = s / sp;
+        }
+        prob2.AddResidualBlock(new ceres::AutoDiffCostFunction<DrivePrior, 18, 18>(dp), nullptr, drive);
+    }
+    for (int k = 0; k < 18; ++k) prob2.SetParameterLowerBound(drive, k, 0.0);
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.max_num_iterations = 100;
+    so.function_tolerance = 1e-10;
+    so.gradient_tolerance = 1e-12;
+    so.parameter_tolerance = 1e-10;
+    so.num_threads = 1; // the link cache is not thread-safe
+    so.logging_type = ceres::SILENT;
+    ceres::Solver::Summary sum;
+    ceres::Solve(so, &prob2, &sum);
+    out.summary = sum.BriefReport();
+    out.cost0 = sum.initial_cost;
+    out.cost = sum.final_cost;
+    out.iterations = (int)sum.iterations.size();
+    if (!sum.IsSolutionUsable()) {
+        err = "Ceres refinement failed: " + sum.message;
+        return false;
+    }
+    out.pi.resize(NP);
+    Eigen::Matrix<double, 10, 10> Jl[6];
+    for (int j = 0; j < 6; ++j) {
+        cache.valid[j] = false;
+        cache.update(j, theta[j]);
+        for (int k = 0; k < 10; ++k) out.pi(10 * j + k) = cache.pi[j][k];
+        for (int r = 0; r < 10; ++r)
+            for (int c = 0; c < 10; ++c) Jl[j](r, c) = cache.jac[j][r][c];
+    }
+    for (int k = 0; k < 18; ++k) out.pi(60 + k) = drive[k];
+    // covariance of θ, propagated to π
+    out.pi_std = Eigen::VectorXd::Constant(NP, NAN);
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.null_space_rank = -1;
+    co.min_reciprocal_condition_number = 1e-16;
+    co.apply_loss_function = true;
+    ceres::Covariance cov(co);
+    std::vector<std::pair<const double *, const double *>> pairs;
+    for (double *b : blocks) pairs.push_back({b, b});
+    if (cov.Compute(pairs, &prob2)) {
+        out.covariance = true;
+        for (int j = 0; j < 6; ++j) {
+            Eigen::Matrix<double, 10, 10, Eigen::RowMajor> S;
+            cov.GetCovarianceBlock(theta[j], theta[j], S.data());
+            const Eigen::Matrix<double, 10, 10> Sp = Jl[j] * S * Jl[j].transpose();
+            for (int k = 0; k < 10; ++k) out.pi_std(10 * j + k) = std::sqrt(std::max(0.0, Sp(k, k)));
+        }
+        Eigen::Matrix<double, 18, 18, Eigen::RowMajor> Sd;
+        cov.GetCovarianceBlock(drive, drive, Sd.data());
+        for (int k = 0; k < 18; ++k) out.pi_std(60 + k) = std::sqrt(std::max(0.0, Sd(k, k)));
+    }
+    out.ok = true;
+    return true;
+}
+
+} // namespace ident

@@ -20,21 +20,36 @@ trap cleanup EXIT
 # In real time the plant is a real-time process too: SCHED_FIFO below the executive when allowed.
 chrt=()
 if [[ "$plant_args" != *--lockstep* ]] && chrt -f 70 true 2>/dev/null; then chrt=(chrt -f 70); fi
-# shellcheck disable=SC2086
-"${chrt[@]}" "$build/plant_ode/irb140-plant" --bus "$bus" -m "$source/models/irb140.yaml" -d "$source/models/irb140-drives.yaml" \
-  $plant_args >"$work/plant.log" 2>&1 &
-plant_pid=$!
-sleep 0.3
-timeout 300 "$build/rt/irb140-rt" --bus "$bus" --lcm "$lcm" --priority 0 --start --exit-when-done -q "$@" \
-  >"$work/rt.log" 2>&1
-rc=$?
-cat "$work/rt.log"
-if [[ $rc -ne 0 ]]; then
-  echo "FAIL: irb140-rt exited $rc"; echo "--- plant:"; cat "$work/plant.log"; exit 1
+
+run_once() {
+  # shellcheck disable=SC2086
+  "${chrt[@]}" "$build/plant_ode/irb140-plant" --bus "$bus" -m "$source/models/irb140.yaml" \
+    -d "$source/models/irb140-drives.yaml" $plant_args >"$work/plant.log" 2>&1 &
+  plant_pid=$!
+  sleep 0.3
+  timeout 300 "$build/rt/irb140-rt" --bus "$bus" --lcm "$lcm" --priority 0 --start --exit-when-done -q "$@" \
+    >"$work/rt.log" 2>&1
+  rc=$?
+  kill -TERM "$plant_pid" 2>/dev/null; wait "$plant_pid" 2>/dev/null; plant_pid=""
+  cat "$work/rt.log"
+  if [[ $rc -ne 0 ]]; then echo "FAIL: irb140-rt exited $rc"; echo "--- plant:"; cat "$work/plant.log"; return 1; fi
+  grep -q "program completed" "$work/rt.log" || { echo "FAIL: the program did not complete"; return 1; }
+  grep -q "final state FAULT" "$work/rt.log" && { echo "FAIL: ended in FAULT"; return 1; }
+  err=$(sed -n 's/^max TCP position error over the program: \([0-9.]*\) um$/\1/p' "$work/rt.log")
+  [[ -n "$err" ]] || { echo "FAIL: no error figure in the output"; return 1; }
+  awk -v e="$err" -v m="$max_um" 'BEGIN { exit !(e <= m) }' || { echo "FAIL: max TCP error $err um > $max_um um"; return 1; }
+  return 0
+}
+
+if ! run_once "$@"; then
+  # A real-time run on a shared machine can be stopped by the machine itself (the loop's
+  # skipped cycles say for how long). Only then is one retry fair; anything else fails.
+  stalled=$(sed -n 's/.*cycles skipped \([0-9]*\).*/\1/p' "$work/rt.log")
+  if [[ "$plant_args" != *--lockstep* && -n "$stalled" && "$stalled" -ge 10 ]]; then
+    echo "NOTE: the machine stalled the loop for $stalled cycles: one retry"
+    run_once "$@" || exit 1
+  else
+    exit 1
+  fi
 fi
-grep -q "program completed" "$work/rt.log" || { echo "FAIL: the program did not complete"; exit 1; }
-grep -q "final state FAULT" "$work/rt.log" && { echo "FAIL: ended in FAULT"; exit 1; }
-err=$(sed -n 's/^max TCP position error over the program: \([0-9.]*\) um$/\1/p' "$work/rt.log")
-[[ -n "$err" ]] || { echo "FAIL: no error figure in the output"; exit 1; }
-awk -v e="$err" -v m="$max_um" 'BEGIN { exit !(e <= m) }' || { echo "FAIL: max TCP error $err um > $max_um um"; exit 1; }
 echo "PASS: max TCP error $err um <= $max_um um"

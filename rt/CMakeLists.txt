@@ -33,3 +33,6 @@ if(IRB140_BUILD_TESTS)
   set_tests_properties(rt_thesis_ctc_lockstep rt_thesis_pid_lockstep rt_thesis_ctc_realtime rt_commands
     PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS")
 endif()
+
+# Fault-injection runs (rt/tests/faults.cmake, when present)
+include(${CMAKE_CURRENT_SOURCE_DIR}/tests/faults.cmake OPTIONAL)

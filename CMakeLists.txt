@@ -51,3 +51,6 @@ endif()
 if(IRB140_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# Installation: headers, libraries, daemons, tools, data; CMake package and pkg-config files
+include(cmake/install.cmake)

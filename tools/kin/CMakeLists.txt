@@ -1,5 +1,5 @@
 # irb140-kin: kinematics and dynamics of a model from the command line.
-add_executable(irb140-kin main.c cli_common.c cmd_fk.c cmd_ik.c cmd_jacobian.c cmd_dyn.c cmd_demo.c)
+add_executable(irb140-kin main.c cli_common.c cmd_fk.c cmd_ik.c cmd_jacobian.c cmd_dyn.c cmd_demo.c cmd_urdf.c)
 target_link_libraries(irb140-kin PRIVATE irb140 m)
 target_compile_definitions(irb140-kin PRIVATE _POSIX_C_SOURCE=200809L)
 set_target_properties(irb140-kin PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tools)
@@ -36,6 +36,15 @@ if(IRB140_BUILD_TESTS)
   set_tests_properties(kin_dyn PROPERTIES PASS_REGULAR_EXPRESSION "G +")
   add_test(NAME kin_jacobian COMMAND ${kin} jacobian 10 20 30 40 50 60)
   set_tests_properties(kin_jacobian PROPERTIES PASS_REGULAR_EXPRESSION "J, rows vx vy vz wx wy wz .* \\(6x6, row-major\\).*Jp, rows x y z a b c d \\(7x6, row-major\\)")
+  # URDF export checked with Pinocchio (PyPI pin) against the library at 100 random states.
+  add_executable(urdf-reference urdf_reference.c)
+  target_link_libraries(urdf-reference PRIVATE irb140 m)
+  add_test(NAME setup_venv_pinocchio COMMAND ${PROJECT_SOURCE_DIR}/tools/plots/setup-venv.sh ${PROJECT_BINARY_DIR}/venv
+           ${PROJECT_SOURCE_DIR}/tools/plots/requirements-pinocchio.txt)
+  set_tests_properties(setup_venv_pinocchio PROPERTIES FIXTURES_SETUP venv_pinocchio TIMEOUT 900)
+  add_test(NAME kin_urdf_pinocchio COMMAND ${PROJECT_BINARY_DIR}/venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/test_urdf_pinocchio.py
+           ${kin} $<TARGET_FILE:urdf-reference> ${PROJECT_SOURCE_DIR}/models ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(kin_urdf_pinocchio PROPERTIES FIXTURES_REQUIRED venv_pinocchio TIMEOUT 300)
   add_test(NAME kin_demo COMMAND ${kin} demo)
   set_tests_properties(kin_demo PROPERTIES PASS_REGULAR_EXPRESSION "all checks passed")
 endif()

@@ -15,6 +15,7 @@ static const char usage_text[] =
     "  jacobian Q1..Q6        geometric (6xn) and pose-vector (7xn) Jacobians\n"
     "  dyn Q1..Q6             tau = RNEA(q, qd, qdd), M(q), C(q, qd)qd, G(q), energies\n"
     "  demo                   a tour: reference poses, IK, dynamics cross-checks\n"
+    "  urdf [FILE]            the model as a URDF (links, inertials, joint limits), to FILE or stdout\n"
     "\n"
     "Options (before or after the command):\n"
     "  --model FILE           robot description (YAML, docs/model-file.md); default: built-in IRB 140\n"
@@ -32,7 +33,10 @@ static const char usage_text[] =
     "  irb140-kin ik 0.55 0.1 0.3 0 0 1 0             # tool pointing down above the table\n"
     "  irb140-kin --all ik 0.4 0 0.6 0.707107 0 0.707107 0\n"
     "  irb140-kin dyn 0 30 -20 0 45 0 --qd 10,20,0,0,0,30\n"
-    "  irb140-kin --model models/two_link.yaml dyn 30 45\n";
+    "  irb140-kin --model models/two_link.yaml dyn 30 45\n"
+    "  irb140-kin --tool-length 0.1 urdf irb140.urdf\n";
+
+int cmd_urdf(const kin_options *opt, int argc, char **argv); /* cmd_urdf.c */
 
 enum { OPT_MODEL = 256, OPT_TOOL, OPT_RAD, OPT_ALL, OPT_SEED, OPT_QD, OPT_QDD };
 
@@ -128,7 +132,7 @@ int main(int argc, char **argv)
     static const struct {
         const char *name;
         int (*run)(const kin_options *, int, char **);
-    } commands[] = {{"fk", cmd_fk}, {"ik", cmd_ik}, {"jacobian", cmd_jacobian}, {"dyn", cmd_dyn}, {"demo", cmd_demo}};
+    } commands[] = {{"fk", cmd_fk}, {"ik", cmd_ik}, {"jacobian", cmd_jacobian}, {"dyn", cmd_dyn}, {"demo", cmd_demo}, {"urdf", cmd_urdf}};
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; ++i)
         if (strcmp(cmd, commands[i].name) == 0) {
             int rc = commands[i].run(&opt, sub_argc, sub_argv);

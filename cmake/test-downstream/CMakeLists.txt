@@ -1,0 +1,12 @@
+# A downstream project of the installed irb140 package (test: package_downstream).
+cmake_minimum_required(VERSION 3.25)
+project(irb140_downstream LANGUAGES C)
+option(WITH_LCM "also use irb140::lcm" OFF)
+find_package(irb140 0.1 REQUIRED)
+add_executable(downstream main.c)
+target_link_libraries(downstream PRIVATE irb140::irb140)
+target_compile_definitions(downstream PRIVATE "IRB140_MODEL_FILE=\"${IRB140_DATA_DIR}/models/irb140.yaml\"")
+if(WITH_LCM)
+  target_link_libraries(downstream PRIVATE irb140::lcm)
+  target_compile_definitions(downstream PRIVATE WITH_LCM)
+endif()

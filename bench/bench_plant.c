@@ -1,7 +1,9 @@
 /*
- * The ODE plant's real-time factor in lockstep with the ideal profile, 1 kHz control,
- * 10 kHz inner steps (target >= 50x): runs `irb140-plant --bench` of this build tree
- * (plant_ode/irb140-plant next to bench/), which simulates without a bus and prints it.
+ * The ODE plant's real-time factor in lockstep, 1 kHz control (target >= 50x with the ideal
+ * profile): runs `irb140-plant --bench` of this build tree (plant_ode/irb140-plant next to
+ * bench/), which simulates without a bus and prints it. Rows: the default integrator of each
+ * profile (Richardson-extrapolated ODE steps, docs/plant.md), and plain ODE Euler steps at
+ * 10 kHz for comparison.
  */
 #define _GNU_SOURCE
 #include <libgen.h>
@@ -21,13 +23,19 @@ int main(void)
     snprintf(plant, sizeof plant, "%s/../plant_ode/irb140-plant", dirname(self));
     if (access(plant, X_OK) != 0) { printf("bench-plant: %s not built, skipped\n", plant); return 0; }
     bench_print_machine();
-    const char *profiles[] = {"ideal", "realistic"};
-    for (int i = 0; i < 2; ++i) {
+    static const struct {
+        const char *profile, *integrator, *step;
+    } runs[] = {{"ideal", NULL, NULL}, {"realistic", NULL, NULL}, {"ideal", "euler", "1e-4"}, {"realistic", "euler", "1e-4"}};
+    for (size_t i = 0; i < sizeof runs / sizeof runs[0]; ++i) {
         pid_t pid = fork();
         if (pid < 0) { perror("bench-plant: fork"); return 1; }
         if (pid == 0) {
-            execl(plant, plant, "--bench", "20", "--profile", profiles[i], "--rate", "1000",
-                  "--inner-step", "1e-4", "--q0", "0,-10,20,0,30,0", (char *)NULL);
+            if (runs[i].integrator)
+                execl(plant, plant, "--bench", "20", "--profile", runs[i].profile, "--rate", "1000", "--integrator",
+                      runs[i].integrator, "--inner-step", runs[i].step, "--q0", "0,-10,20,0,30,0", (char *)NULL);
+            else
+                execl(plant, plant, "--bench", "20", "--profile", runs[i].profile, "--rate", "1000", "--q0",
+                      "0,-10,20,0,30,0", (char *)NULL);
             perror("bench-plant: execl");
             _exit(127);
         }

@@ -7,7 +7,7 @@ target_include_directories(irb140_plant_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(irb140_plant_core PUBLIC _POSIX_C_SOURCE=200809L)
 
 add_executable(irb140-plant plant_main.c)
-target_link_libraries(irb140-plant PRIVATE irb140_plant_core)
+target_link_libraries(irb140-plant PRIVATE irb140_plant_core irb140_lcm)
 target_compile_definitions(irb140-plant PRIVATE
   PLANT_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/irb140.yaml"
   PLANT_DEFAULT_DRIVES="${PROJECT_SOURCE_DIR}/models/irb140-drives.yaml")
@@ -39,6 +39,22 @@ if(IRB140_BUILD_TESTS)
     set_tests_properties(plant_${scenario} PROPERTIES TIMEOUT 120
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   endforeach()
+
+  # Ground truth on LCM: the listener subscribes, runs the lockstep scenario with the plant
+  # publishing every 5th period (--lcm, own multicast port, ttl=0), and compares each message
+  # with the plant's truth file.
+  add_executable(irb140-truth-listener truth_listener.c)
+  target_link_libraries(irb140-truth-listener PRIVATE irb140_lcm m)
+  set(truth_url "udpm://239.255.76.67:7741?ttl=0")
+  add_test(NAME plant_truth_lcm
+    COMMAND irb140-truth-listener --url ${truth_url} --every 5 --period 1e-3 --min 50
+            --truth plant_truth_lcm_truth.txt --
+            $<TARGET_FILE:irb140-fake-controller> --scenario lockstep --plant $<TARGET_FILE:irb140-plant>
+            --bus udp://239.255.40.1:47303 --model ${models}/irb140.yaml
+            --drives ${models}/irb140-drives.yaml --truth plant_truth_lcm_truth.txt
+            --plant-arg --lcm --plant-arg ${truth_url} --plant-arg --truth-every --plant-arg 5)
+  set_tests_properties(plant_truth_lcm PROPERTIES TIMEOUT 120
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
 
 if(IRB140_BUILD_TESTS)

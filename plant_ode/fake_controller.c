@@ -110,15 +110,25 @@ static void all_in_state(const fbset *s, irb140_drive_state st, const char *when
               s->fb[i].statusword, irb140_drive_state_name(st));
 }
 
+/* Extra arguments for the plant (--plant-arg, repeatable). */
+#define MAX_PLANT_ARGS 16
+static const char *g_plant_args[MAX_PLANT_ARGS];
+static int g_n_plant_args;
+
 static void start_plant(const char *plant, const char *bus, const char *model, const char *drives,
                         const char *profile, const char *truth, int lockstep)
 {
     g_plant = fork();
     CHECK(g_plant >= 0, "fork: %s", strerror(errno));
     if (g_plant == 0) {
-        execl(plant, plant, "--bus", bus, "--model", model, "--drives", drives, "--profile", profile,
-              "--truth", truth, "--watchdog", "20", "--q0", "0,-10,20,0,30,0", "--seed", "7",
-              lockstep ? "--lockstep" : "--rate", lockstep ? "-v" : "1000", (char *)NULL);
+        const char *args[24 + MAX_PLANT_ARGS] = {
+            plant, "--bus", bus, "--model", model, "--drives", drives, "--profile", profile,
+            "--truth", truth, "--watchdog", "20", "--q0", "0,-10,20,0,30,0", "--seed", "7",
+            lockstep ? "--lockstep" : "--rate", lockstep ? "-v" : "1000"};
+        int n = 19;
+        for (int i = 0; i < g_n_plant_args; ++i) args[n++] = g_plant_args[i];
+        args[n] = NULL;
+        execv(plant, (char *const *)args);
         perror("execl irb140-plant");
         _exit(127);
     }
@@ -281,11 +291,11 @@ int main(int argc, char **argv)
         {"scenario", required_argument, 0, 'c'}, {"plant", required_argument, 0, 'p'},
         {"bus", required_argument, 0, 'b'},      {"model", required_argument, 0, 'm'},
         {"drives", required_argument, 0, 'd'},   {"truth", required_argument, 0, 't'},
-        {0, 0, 0, 0}};
+        {"plant-arg", required_argument, 0, 'a'}, {0, 0, 0, 0}};
     const char *scenario = "lockstep", *plant = NULL, *bus = IRB140_CAN_UDP_DEFAULT, *model = NULL,
                *drives = NULL, *truth = "truth.txt";
     int c;
-    while ((c = getopt_long(argc, argv, "c:p:b:m:d:t:", longs, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, "c:p:b:m:d:t:a:", longs, NULL)) != -1) {
         switch (c) {
         case 'c': scenario = optarg; break;
         case 'p': plant = optarg; break;
@@ -293,6 +303,10 @@ int main(int argc, char **argv)
         case 'm': model = optarg; break;
         case 'd': drives = optarg; break;
         case 't': truth = optarg; break;
+        case 'a':
+            if (g_n_plant_args == MAX_PLANT_ARGS) { fprintf(stderr, "too many --plant-arg\n"); return 2; }
+            g_plant_args[g_n_plant_args++] = optarg;
+            break;
         default: return 2;
         }
     }

@@ -15,6 +15,8 @@
 
 struct plant_arm {
     int dof;
+    const irb140_model *model;  /* for plant_arm_set_state(); outlives the arm */
+    double com[IRB140_MAX_DOF][3]; /* body i's COM in {S_i} (payload merged) */
     dWorldID world;
     dBodyID body[IRB140_MAX_DOF];
     dJointID hinge[IRB140_MAX_DOF];
@@ -22,6 +24,7 @@ struct plant_arm {
     double prev_angle[IRB140_MAX_DOF];
     double unwrapped[IRB140_MAX_DOF];
     int has_stop[IRB140_MAX_DOF];
+    double stop_lo[IRB140_MAX_DOF], stop_hi[IRB140_MAX_DOF]; /* relative to q0 */
 };
 
 void plant_ode_init(void) { dInitODE2(0); }
@@ -91,7 +94,10 @@ static void make_hinge(plant_arm *arm, const irb140_model *m, int i, const irb14
         dJointSetHingeParam(j, dParamLoStop, lo);
         dJointSetHingeParam(j, dParamHiStop, hi);
         dJointSetHingeParam(j, dParamBounce, 0.0);
+        dJointSetHingeParam(j, dParamStopERP, 0.2); /* independent of the world's ERP */
         arm->has_stop[i] = 1;
+        arm->stop_lo[i] = lo;
+        arm->stop_hi[i] = hi;
     }
     arm->hinge[i] = j;
 }
@@ -121,6 +127,7 @@ plant_arm *plant_arm_create(const irb140_model *m, const double *q0, const doubl
     plant_arm *arm = calloc(1, sizeof *arm);
     if (!arm) return NULL;
     arm->dof = m->dof;
+    arm->model = m;
     memcpy(arm->q0, q0, sizeof(double) * (size_t)m->dof);
     arm->world = dWorldCreate();
     dWorldSetGravity(arm->world, m->gravity[0], m->gravity[1], m->gravity[2]);
@@ -137,6 +144,7 @@ plant_arm *plant_arm_create(const irb140_model *m, const double *q0, const doubl
     for (int i = 0; i < m->dof; ++i) {
         irb140_inertial in;
         link_inertial(m, i, &in);
+        memcpy(arm->com[i], in.com, sizeof in.com);
         make_body(arm, i, &in, &d.frame[i + 1]);
     }
     for (int i = 0; i < m->dof; ++i) make_hinge(arm, m, i, &d.frame[i]);
@@ -155,6 +163,15 @@ void plant_arm_step(plant_arm *arm, const double *tau, double dt)
 {
     for (int i = 0; i < arm->dof; ++i) dJointAddHingeTorque(arm->hinge[i], tau[i]);
     dWorldStep(arm->world, dt);
+}
+
+void plant_arm_velocities(const plant_arm *arm, double *qd)
+{
+    for (int i = 0; i < arm->dof; ++i) qd[i] = dJointGetHingeAngleRate(arm->hinge[i]);
+}
+
+void plant_arm_state(plant_arm *arm, double *q, double *qd)
+{
     for (int i = 0; i < arm->dof; ++i) {
         const double a = dJointGetHingeAngle(arm->hinge[i]);
         double da = a - arm->prev_angle[i];
@@ -162,15 +179,98 @@ void plant_arm_step(plant_arm *arm, const double *tau, double dt)
         if (da < -PI) da += 2 * PI;
         arm->unwrapped[i] += da;
         arm->prev_angle[i] = a;
-    }
-}
-
-void plant_arm_state(const plant_arm *arm, double *q, double *qd)
-{
-    for (int i = 0; i < arm->dof; ++i) {
         if (q) q[i] = arm->q0[i] + arm->unwrapped[i];
         if (qd) qd[i] = dJointGetHingeAngleRate(arm->hinge[i]);
     }
+}
+
+/* Bodies at configuration q (the library's FK); velocities untouched. */
+static void set_pose(plant_arm *arm, const double *q, irb140_data *d)
+{
+    irb140_fk(arm->model, d, q, NULL);
+    for (int i = 0; i < arm->dof; ++i) {
+        const irb140_transform *T = &d->frame[i + 1];
+        const double *c = arm->com[i];
+        double p[3];
+        for (int r = 0; r < 3; ++r)
+            p[r] = T->p[r] + T->R[3 * r] * c[0] + T->R[3 * r + 1] * c[1] + T->R[3 * r + 2] * c[2];
+        dBodySetPosition(arm->body[i], p[0], p[1], p[2]);
+        dMatrix3 R;
+        for (int r = 0; r < 3; ++r) {
+            for (int k = 0; k < 3; ++k) R[4 * r + k] = T->R[3 * r + k];
+            R[4 * r + 3] = 0;
+        }
+        dBodySetRotation(arm->body[i], R);
+    }
+    for (int i = 0; i < arm->dof; ++i) {
+        arm->unwrapped[i] = q[i] - arm->q0[i];
+        arm->prev_angle[i] = dJointGetHingeAngle(arm->hinge[i]);
+    }
+}
+
+void plant_arm_set_state(plant_arm *arm, const double *q, const double *qd)
+{
+    irb140_data d;
+    set_pose(arm, q, &d);
+    set_velocities(arm, &d, qd);
+}
+
+void plant_arm_project(plant_arm *arm, double *q)
+{
+    irb140_data d;
+    plant_arm_state(arm, q, NULL);
+    set_pose(arm, q, &d);
+}
+
+void plant_arm_set_erp(plant_arm *arm, double erp) { dWorldSetERP(arm->world, erp); }
+
+void plant_arm_save(const plant_arm *arm, plant_arm_snapshot *snap)
+{
+    for (int i = 0; i < arm->dof; ++i) {
+        const dBodyID b = arm->body[i];
+        memcpy(snap->pos[i], dBodyGetPosition(b), sizeof snap->pos[i]);
+        memcpy(snap->quat[i], dBodyGetQuaternion(b), sizeof snap->quat[i]);
+        memcpy(snap->vel[i], dBodyGetLinearVel(b), sizeof snap->vel[i]);
+        memcpy(snap->avel[i], dBodyGetAngularVel(b), sizeof snap->avel[i]);
+        snap->prev_angle[i] = arm->prev_angle[i];
+        snap->unwrapped[i] = arm->unwrapped[i];
+    }
+}
+
+void plant_arm_restore(plant_arm *arm, const plant_arm_snapshot *snap)
+{
+    for (int i = 0; i < arm->dof; ++i) {
+        const dBodyID b = arm->body[i];
+        dBodySetPosition(b, snap->pos[i][0], snap->pos[i][1], snap->pos[i][2]);
+        dBodySetQuaternion(b, snap->quat[i]);
+        dBodySetLinearVel(b, snap->vel[i][0], snap->vel[i][1], snap->vel[i][2]);
+        dBodySetAngularVel(b, snap->avel[i][0], snap->avel[i][1], snap->avel[i][2]);
+        arm->prev_angle[i] = snap->prev_angle[i];
+        arm->unwrapped[i] = snap->unwrapped[i];
+    }
+}
+
+void plant_arm_extrapolate(plant_arm *arm, const plant_arm_snapshot *fine, const plant_arm_snapshot *coarse)
+{
+    plant_arm_snapshot x = *fine;
+    for (int i = 0; i < arm->dof; ++i) {
+        for (int k = 0; k < 3; ++k) {
+            x.pos[i][k] = 2.0 * fine->pos[i][k] - coarse->pos[i][k];
+            x.vel[i][k] = 2.0 * fine->vel[i][k] - coarse->vel[i][k];
+            x.avel[i][k] = 2.0 * fine->avel[i][k] - coarse->avel[i][k];
+        }
+        /* q and −q are the same rotation: combine in the fine one's hemisphere */
+        double dot = 0, n = 0;
+        for (int k = 0; k < 4; ++k) dot += fine->quat[i][k] * coarse->quat[i][k];
+        const double sgn = dot < 0 ? -1.0 : 1.0;
+        for (int k = 0; k < 4; ++k) {
+            x.quat[i][k] = 2.0 * fine->quat[i][k] - sgn * coarse->quat[i][k];
+            n += x.quat[i][k] * x.quat[i][k];
+        }
+        n = 1.0 / sqrt(n);
+        for (int k = 0; k < 4; ++k) x.quat[i][k] *= n;
+    }
+    plant_arm_restore(arm, &x);
 }
 
 void plant_arm_brake(plant_arm *arm, int joint, double torque)
@@ -183,9 +283,28 @@ void plant_arm_brake(plant_arm *arm, int joint, double torque)
 void plant_arm_armature(plant_arm *arm, int joint, double armature, double dt)
 {
     dJointID j = arm->hinge[joint];
+    /* At a stop ODE folds a powered motor into the limit row by adding ±FMax as a torque
+       (an infinite one here: NaN bodies). The stop holds the joint there; no armature row. */
+    if (arm->has_stop[joint]) {
+        const double a = dJointGetHingeAngle(j);
+        if (a <= arm->stop_lo[joint] || a >= arm->stop_hi[joint]) {
+            dJointSetHingeParam(j, dParamFMax, 0.0);
+            return;
+        }
+    }
     dJointSetHingeParam(j, dParamVel, dJointGetHingeAngleRate(j));
     dJointSetHingeParam(j, dParamFMax, dInfinity);
     dJointSetHingeParam(j, dParamCFM, dt / armature);
+}
+
+int plant_arm_near_stop(const plant_arm *arm, const double *q, double margin)
+{
+    for (int i = 0; i < arm->dof; ++i) {
+        if (!arm->has_stop[i]) continue;
+        const double a = q[i] - arm->q0[i];
+        if (a < arm->stop_lo[i] + margin || a > arm->stop_hi[i] - margin) return 1;
+    }
+    return 0;
 }
 
 int plant_arm_has_stop(const plant_arm *arm, int joint) { return arm->has_stop[joint]; }

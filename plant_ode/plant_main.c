@@ -18,8 +18,13 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <lcm/lcm.h>
 #include "irb140/can.h"
+#include "irb140_msg_plant_truth_t.h"
 #include "plant_sim.h"
+
+/* LCM channel of the ground truth (docs/plant.md). */
+#define PLANT_TRUTH_CHANNEL "IRB140_PLANT_TRUTH"
 
 #ifndef PLANT_DEFAULT_MODEL
 #define PLANT_DEFAULT_MODEL "models/irb140.yaml"
@@ -35,7 +40,8 @@ static volatile sig_atomic_t g_stop = 0;
 static void on_signal(int sig) { (void)sig; g_stop = 1; }
 
 typedef struct options {
-    const char *bus, *model, *drives, *profile, *truth;
+    const char *bus, *model, *drives, *profile, *truth, *integrator, *lcm_url;
+    int truth_every;
     double rate, inner_step, duration, bench;
     int lockstep, watchdog, verbose, have_q0;
     unsigned long long seed;
@@ -47,6 +53,10 @@ typedef struct plant {
     plant_sim sim;
     irb140_can_bus *bus;
     FILE *truth;
+    lcm_t *lcm;
+    uint8_t *lcm_buf;          /* preallocated: the message has a fixed size */
+    int lcm_size;
+    unsigned long long lcm_sent, lcm_failed;
     int synced;
     uint8_t counter;
     uint16_t reported[IRB140_MAX_DOF];
@@ -70,12 +80,17 @@ static void usage(FILE *f)
             "  -d, --drives FILE     drive file (default %s)\n"
             "  -p, --profile NAME    drive profile: ideal or realistic (default ideal)\n"
             "  -r, --rate HZ         control rate (default 1000)\n"
-            "  -s, --inner-step S    ODE step in s (default 1e-4; rounded to divide the period)\n"
+            "  -s, --inner-step S    ODE step in s, rounded to divide the period (default: richardson\n"
+            "                        1e-3 for a profile without friction and rotor inertia, else 5e-4;\n"
+            "                        euler 1e-4)\n"
+            "  -I, --integrator NAME richardson or euler (default richardson; docs/plant.md)\n"
             "  -l, --lockstep        one period per SYNC (default: free-running real time)\n"
             "  -q, --q0 DEG,...      initial joint angles in degrees (default all 0)\n"
             "  -S, --seed N          noise seed (default 1)\n"
             "  -w, --watchdog N      periods without SYNC before fault (default 10)\n"
             "  -t, --truth FILE      write ground truth (format: docs/plant.md)\n"
+            "  -L, --lcm URL         also publish it as irb140_msg.plant_truth_t on " PLANT_TRUTH_CHANNEL "\n"
+            "  -E, --truth-every N   publish every N-th period (default 1)\n"
             "  -T, --duration S      stop after S s of simulated time (default: run until signalled)\n"
             "  -B, --bench S         no bus: simulate S s in lockstep and print the real-time factor\n"
             "  -v, --verbose         more messages (repeat)\n"
@@ -106,17 +121,21 @@ static int parse_options(int argc, char **argv, options *o)
         {"seed", required_argument, 0, 'S'},    {"watchdog", required_argument, 0, 'w'},
         {"truth", required_argument, 0, 't'},   {"duration", required_argument, 0, 'T'},
         {"bench", required_argument, 0, 'B'},   {"verbose", no_argument, 0, 'v'},
+        {"integrator", required_argument, 0, 'I'}, {"lcm", required_argument, 0, 'L'},
+        {"truth-every", required_argument, 0, 'E'},
         {"help", no_argument, 0, 'h'},          {0, 0, 0, 0}};
     memset(o, 0, sizeof *o);
     o->model = PLANT_DEFAULT_MODEL;
     o->drives = PLANT_DEFAULT_DRIVES;
     o->profile = "ideal";
+    o->integrator = "richardson";
     o->rate = 1000.0;
-    o->inner_step = 1e-4;
+    o->inner_step = 0; /* by integrator and profile, in setup() */
     o->watchdog = 10;
+    o->truth_every = 1;
     o->seed = 1;
     int c;
-    while ((c = getopt_long(argc, argv, "b:m:d:p:r:s:lq:S:w:t:T:B:vh", longs, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, "b:m:d:p:r:s:I:L:E:lq:S:w:t:T:B:vh", longs, NULL)) != -1) {
         switch (c) {
         case 'b': o->bus = optarg; break;
         case 'm': o->model = optarg; break;
@@ -124,6 +143,9 @@ static int parse_options(int argc, char **argv, options *o)
         case 'p': o->profile = optarg; break;
         case 'r': o->rate = atof(optarg); break;
         case 's': o->inner_step = atof(optarg); break;
+        case 'I': o->integrator = optarg; break;
+        case 'L': o->lcm_url = optarg; break;
+        case 'E': o->truth_every = atoi(optarg); break;
         case 'l': o->lockstep = 1; break;
         case 'q':
             if (parse_q0(optarg, o->q0)) { fprintf(stderr, "irb140-plant: --q0 needs 6 comma-separated angles\n"); return 2; }
@@ -140,8 +162,13 @@ static int parse_options(int argc, char **argv, options *o)
         }
     }
     if (optind < argc) { usage(stderr); return 2; }
-    if (!(o->rate > 0 && o->rate <= 20000) || !(o->inner_step > 0) || o->watchdog < 1) {
-        fprintf(stderr, "irb140-plant: --rate must be in (0, 20000], --inner-step > 0, --watchdog >= 1\n");
+    if (plant_integrator_of_name(o->integrator) < 0) {
+        fprintf(stderr, "irb140-plant: --integrator must be euler or richardson\n");
+        return 2;
+    }
+    if (!(o->rate > 0 && o->rate <= 20000) || !(o->inner_step >= 0) || o->watchdog < 1 || o->truth_every < 1) {
+        fprintf(stderr, "irb140-plant: --rate must be in (0, 20000], --inner-step > 0, --watchdog >= 1, "
+                        "--truth-every >= 1\n");
         return 2;
     }
     return 0;
@@ -185,6 +212,36 @@ static void check_limits(plant *p)
     }
 }
 
+static int64_t now_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+/* The period's ground truth on LCM: encoded into the preallocated buffer, no allocation. */
+static void publish_truth(plant *p)
+{
+    const plant_sim *s = &p->sim;
+    irb140_msg_plant_truth_t m;
+    memset(&m, 0, sizeof m);
+    m.utime = now_us();
+    m.t = s->t;
+    for (int i = 0; i < s->model.dof && i < 6; ++i) {
+        m.q[i] = s->q[i];
+        m.qd[i] = s->qd[i];
+        m.tau_applied[i] = s->drives.tau_applied[i];
+        m.current[i] = s->drives.dv[i].current;
+        m.friction[i] = s->drives.friction[i];
+    }
+    const int len = irb140_msg_plant_truth_t_encode(p->lcm_buf, 0, p->lcm_size, &m);
+    if (len <= 0 || lcm_publish(p->lcm, PLANT_TRUTH_CHANNEL, p->lcm_buf, (unsigned)len) != 0) {
+        if (p->lcm_failed++ == 0) fprintf(stderr, "irb140-plant: lcm_publish failed (reported once)\n");
+        return;
+    }
+    ++p->lcm_sent;
+}
+
 static void advance(plant *p)
 {
     plant_sim_period(&p->sim);
@@ -192,6 +249,7 @@ static void advance(plant *p)
     check_limits(p);
     plant_drives_update(&p->sim.drives);
     if (p->truth) plant_truth_row(p->truth, &p->sim);
+    if (p->lcm && p->periods % (unsigned long long)p->opt.truth_every == 0) publish_truth(p);
     report_faults(p);
 }
 
@@ -312,9 +370,10 @@ static int run_bench(plant *p)
         advance(p);
     }
     const double wall = now_s() - t0;
-    printf("irb140-plant bench: profile %s, %.0f Hz control, %d inner steps of %.3g ms: "
+    printf("irb140-plant bench: profile %s, %.0f Hz control, %d inner steps of %.3g ms, %s: "
            "%.3f s simulated in %.3f s wall, real-time factor %.1f\n",
-           p->opt.profile, p->opt.rate, p->sim.substeps, p->sim.inner_dt * 1e3, p->sim.t, wall,
+           p->opt.profile, p->opt.rate, p->sim.substeps, p->sim.inner_dt * 1e3,
+           plant_integrator_name(p->sim.integrator), p->sim.t, wall,
            p->sim.t / wall);
     return 0;
 }
@@ -340,16 +399,36 @@ static int setup(plant *p)
         return 1;
     }
     p->period = 1.0 / p->opt.rate;
+    const plant_integrator integ = (plant_integrator)plant_integrator_of_name(p->opt.integrator);
+    if (!(p->opt.inner_step > 0)) {
+        /* Richardson: 1 ms where the arm is smooth; friction's tanh (v_c = 5 mrad/s) is stiff
+           near rest, explicit in ODE, and needs h <= 0.5 ms there (docs/plant.md). */
+        int stiff = 0;
+        for (int i = 0; i < prof.dof; ++i)
+            stiff |= prof.joint[i].viscous > 0 || prof.joint[i].coulomb > 0 || prof.joint[i].rotor_inertia > 0;
+        p->opt.inner_step = integ == PLANT_EULER ? 1e-4 : stiff ? 5e-4 : 1e-3;
+    }
     int sub = (int)lround(p->period / p->opt.inner_step);
     if (sub < 1) sub = 1;
     if (plant_sim_init(&p->sim, &m, &prof, p->opt.q0, NULL, p->period / sub, sub, p->opt.seed)) {
         fprintf(stderr, "irb140-plant: out of memory\n");
         return 1;
     }
+    plant_sim_set_integrator(&p->sim, integ);
     if (p->opt.truth) {
         p->truth = fopen(p->opt.truth, "w");
         if (!p->truth) { perror("irb140-plant: fopen truth file"); return 1; }
         plant_truth_header(p->truth, &p->sim);
+    }
+    if (p->opt.lcm_url) {
+        if (m.dof != 6) { fprintf(stderr, "irb140-plant: --lcm needs a 6-joint model\n"); return 1; }
+        p->lcm = lcm_create(p->opt.lcm_url);
+        if (!p->lcm) { fprintf(stderr, "irb140-plant: lcm_create(\"%s\") failed\n", p->opt.lcm_url); return 1; }
+        irb140_msg_plant_truth_t probe;
+        memset(&probe, 0, sizeof probe);
+        p->lcm_size = irb140_msg_plant_truth_t_encoded_size(&probe);
+        p->lcm_buf = malloc((size_t)p->lcm_size);
+        if (!p->lcm_buf) { fprintf(stderr, "irb140-plant: out of memory\n"); return 1; }
     }
     return 0;
 }
@@ -386,11 +465,14 @@ int main(int argc, char **argv)
         send_heartbeats(&p, IRB140_NMT_BOOTUP);
         rc = run_bus(&p);
         if (p.opt.verbose)
-            fprintf(stderr, "irb140-plant: stopped after %llu periods, %llu SYNC, %llu bad frames\n",
-                    p.periods, p.syncs, p.bad_frames);
+            fprintf(stderr, "irb140-plant: stopped after %llu periods, %llu SYNC, %llu bad frames, "
+                    "%llu truth messages (%llu failed), %llu Richardson fallbacks\n",
+                    p.periods, p.syncs, p.bad_frames, p.lcm_sent, p.lcm_failed, p.sim.fallbacks);
     }
     if (p.truth && fclose(p.truth)) { perror("irb140-plant: fclose truth file"); rc = 1; }
     irb140_can_close(p.bus);
+    if (p.lcm) lcm_destroy(p.lcm);
+    free(p.lcm_buf);
     plant_sim_free(&p.sim);
     plant_ode_close();
     return rc;

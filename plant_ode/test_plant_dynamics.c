@@ -53,12 +53,15 @@ static void wavy_torque(double t, double *tau)
     for (int i = 0; i < N; ++i) tau[i] = g_hold[i] + amp[i] * sin(2 * 3.14159265358979 * f[i] * t + i);
 }
 
+static plant_integrator g_integrator = PLANT_EULER;
+
 /* ODE plant with the ideal profile: torque per period from fn(t at period start). */
 static void run_plant(const irb140_model *m, const irb140_drive_profile *prof, const double *q0,
                       const double *qd0, int substeps, double T, torque_fn fn, double *q, double *qd)
 {
     plant_sim s;
     assert_int_equal(plant_sim_init(&s, m, prof, q0, qd0, PERIOD / substeps, substeps, 1), 0);
+    plant_sim_set_integrator(&s, g_integrator);
     plant_sim_enable_all(&s);
     const int periods = (int)(T / PERIOD + 0.5);
     for (int k = 0; k < periods; ++k) {
@@ -139,6 +142,41 @@ static void cross_check(const char *what, const double *q0, double T, torque_fn 
     assert_true(err <= 2e-3);
 }
 
+/*
+ * Richardson at h = 1 ms (one coarse step and two of 0.5 ms per period): second order,
+ * e(h) ≈ (4/3)·|q_h − q_{h/2}|; required: ≤ 2× that + 1e-6 rad, ≤ 3e-4 rad, and below
+ * Euler's error at 0.1 ms (which takes 10 steps per period to Richardson's 3).
+ */
+static void cross_check_richardson(const char *what, const double *q0, double T, torque_fn fn)
+{
+    double q_h[N], q_h2[N], q_lib[N], q_euler[N];
+    g_fric = NULL;
+    g_integrator = PLANT_RICHARDSON;
+    run_plant(&g_model, &g_ideal, q0, NULL, 1, T, fn, q_h, NULL);
+    run_plant(&g_model, &g_ideal, q0, NULL, 2, T, fn, q_h2, NULL);
+    g_integrator = PLANT_EULER;
+    run_plant(&g_model, &g_ideal, q0, NULL, 10, T, fn, q_euler, NULL);
+    run_library(&g_model, q0, NULL, T, fn, q_lib, NULL);
+    const double err = max_diff(q_h, q_lib), est = 4.0 / 3.0 * max_diff(q_h, q_h2),
+                 e_euler = max_diff(q_euler, q_lib);
+    print_message("%s, richardson 1 ms: |ode - lib| %.3g rad, step-halving estimate %.3g, bound %.3g; "
+                  "euler 0.1 ms %.3g\n", what, err, est, 2 * est + 1e-6, e_euler);
+    assert_true(err <= 2 * est + 1e-6);
+    assert_true(err <= 3e-4);
+    assert_true(err < e_euler);
+}
+
+static void test_richardson(void **state)
+{
+    (void)state;
+    const double q0[N] = {0.2, -0.4, 0.3, 0.5, 0.6, -0.2};
+    irb140_data d;
+    irb140_gravity(&g_model, &d, q0, g_hold);
+    cross_check_richardson("torque history 0.5 s", q0, 0.5, wavy_torque);
+    const double q1[N] = {-1.0, 0.5, -0.9, -0.5, 0.9, 2.0};
+    cross_check_richardson("gravity release 2, 0.3 s", q1, 0.3, zero_torque);
+}
+
 static void test_torque_history(void **state)
 {
     (void)state;
@@ -162,15 +200,15 @@ static void test_gravity_release(void **state)
     }
 }
 
-static void test_energy_drift(void **state)
+static void energy_drift(plant_integrator integ, int substeps, double bound)
 {
-    (void)state;
     irb140_model m = g_model;
     m.gravity[0] = m.gravity[1] = m.gravity[2] = 0.0;
     assert_int_equal(irb140_model_finalize(&m, NULL), 0);
     const double q0[N] = {0.1, 0.2, -1.5, 0.3, 0.4, 0.0}, qd0[N] = {0.1, -0.1, 0.1, 0.2, -0.2, 0.3};
     plant_sim s;
-    assert_int_equal(plant_sim_init(&s, &m, &g_ideal, q0, qd0, DT, 10, 1), 0);
+    assert_int_equal(plant_sim_init(&s, &m, &g_ideal, q0, qd0, PERIOD / substeps, substeps, 1), 0);
+    plant_sim_set_integrator(&s, integ);
     plant_sim_enable_all(&s);
     irb140_data d;
     double E0, E, worst = 0;
@@ -180,10 +218,17 @@ static void test_energy_drift(void **state)
         irb140_energy(&m, &d, s.q, s.qd, &E, NULL);
         worst = fmax(worst, fabs(E - E0) / E0);
     }
-    print_message("energy drift over 10 s, zero torque, no gravity: max |E - E0|/E0 = %.3g (E0 %.4g J)\n",
-                  worst, E0);
-    assert_true(worst < 1e-2);
+    print_message("energy drift over 10 s, zero torque, no gravity, %s %d step(s) per period: "
+                  "max |E - E0|/E0 = %.3g (E0 %.4g J)\n", plant_integrator_name(integ), substeps, worst, E0);
+    assert_true(worst < bound);
     plant_sim_free(&s);
+}
+
+static void test_energy_drift(void **state)
+{
+    (void)state;
+    energy_drift(PLANT_EULER, 10, 1e-2);
+    energy_drift(PLANT_RICHARDSON, 1, 1e-3);
 }
 
 /* The plant's drive terms (rotor inertia, friction) matter and are the model's. */
@@ -223,6 +268,31 @@ static void test_drive_terms_in_plant(void **state)
     assert_true(e_with < 2e-3);
     assert_true(e_without > 10 * e_with);
     assert_true(e_noarm > 10 * e_with);
+    /* the daemon's default for this profile: Richardson at 0.5 ms */
+    double q_rich[N];
+    g_integrator = PLANT_RICHARDSON;
+    run_plant(&g_model, &g_real, q0, NULL, 2, 0.3, zero_torque, q_rich, NULL);
+    g_integrator = PLANT_EULER;
+    print_message("realistic drives, richardson 0.5 ms: |plant - model with drive terms| %.3g rad\n",
+                  max_diff(q_rich, q_with));
+    assert_true(max_diff(q_rich, q_with) < 2e-3);
+}
+
+/* Falling onto a joint stop with rotor inertia: ODE added the motor row's infinite FMax as a
+   torque at the stop (NaN bodies, an ODE assertion); the armature row is off at a stop. */
+static void test_fall_onto_stop(void **state)
+{
+    (void)state;
+    const double q0[N] = {0.5, -0.6, 0.4, 1.0, -0.8, 0.3};
+    for (int k = 0; k < 2; ++k) {
+        double q[N], qd[N];
+        g_integrator = k ? PLANT_RICHARDSON : PLANT_EULER;
+        run_plant(&g_model, &g_real, q0, NULL, k ? 2 : 10, 1.0, zero_torque, q, qd);
+        for (int i = 0; i < N; ++i) assert_true(isfinite(q[i]) && isfinite(qd[i]) && fabs(qd[i]) < 10);
+        print_message("realistic drives, 1 s fall onto the stops (%s): q2 %.3f rad\n",
+                      plant_integrator_name(g_integrator), q[1]);
+    }
+    g_integrator = PLANT_EULER;
 }
 
 int main(void)
@@ -231,7 +301,9 @@ int main(void)
         cmocka_unit_test(test_torque_history),
         cmocka_unit_test(test_gravity_release),
         cmocka_unit_test(test_energy_drift),
+        cmocka_unit_test(test_richardson),
         cmocka_unit_test(test_drive_terms_in_plant),
+        cmocka_unit_test(test_fall_onto_stop),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

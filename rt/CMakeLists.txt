@@ -20,8 +20,8 @@ if(IRB140_BUILD_TESTS)
   # user-space bus port and LCM port so that ctest -j works. Thresholds catch real regressions
   # (a sign error in C q̇ gives hundreds of µm; see docs/results.md for the measured figures).
   set(sys ${CMAKE_CURRENT_SOURCE_DIR}/tests/system_run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  add_test(NAME rt_thesis_ctc_lockstep COMMAND ${sys} 47401 7901 25 "--lockstep --inner-step 5e-5" -- --lockstep)
-  add_test(NAME rt_thesis_pid_lockstep COMMAND ${sys} 47402 7902 1200 "--lockstep --inner-step 5e-5" -- --lockstep --controller pid)
+  add_test(NAME rt_thesis_ctc_lockstep COMMAND ${sys} 47401 7901 5 "--lockstep" -- --lockstep)
+  add_test(NAME rt_thesis_pid_lockstep COMMAND ${sys} 47402 7902 1200 "--lockstep" -- --lockstep --controller pid)
   # Real time on a shared machine: run alone, ask for SCHED_FIFO (refused → a warning), and
   # allow the scheduler's pauses a few more cycles before the feedback watchdog trips.
   add_test(NAME rt_thesis_ctc_realtime COMMAND ${sys} 47403 7903 5000 "--watchdog 500" -- --priority 80 --missing-limit 20)

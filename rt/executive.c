@@ -126,6 +126,7 @@ static void do_start(executive *ex, const exec_command *cmd)
         reply(ex, cmd, 0, why);
         return;
     }
+    ex->prog_cycles = 0;
     ex->t_prog = 0.0;
     irb140_traj_cursor_reset(&ex->cursor);
     memset(ex->moves, 0, sizeof ex->moves);
@@ -214,7 +215,10 @@ void exec_apply_command(executive *ex, const exec_command *cmd)
 
 void exec_skip_cycles(executive *ex, int64_t cycles)
 {
-    if (ex->lc.state == LC_ACTIVE && ex->lc.running) ex->t_prog += (double)cycles * ex->dt;
+    if (ex->lc.state == LC_ACTIVE && ex->lc.running) {
+        ex->prog_cycles += cycles;
+        ex->t_prog = (double)ex->prog_cycles * ex->dt;
+    }
     if (ex->move_to_start) ex->mts_t += (double)cycles * ex->dt;
 }
 
@@ -429,7 +433,9 @@ int exec_cycle(executive *ex, int64_t deadline_ns, int64_t *io_ns, int64_t *comp
             r->orientation_error = irb140_quat_angle(pose + 3, r->pose_des + 3);
         }
         account_move(ex, qd);
-        ex->t_prog += ex->dt;
+        /* an exact multiple of dt, never a running sum: at the profile's switching instants the
+           sample must be the one after the switch, as the offline simulator takes it */
+        ex->t_prog = (double)++ex->prog_cycles * ex->dt;
         if (ex->t_prog > ex->traj->duration + 0.5 * ex->dt) {
             memcpy(ex->hold.q, ex->sample.q, sizeof ex->hold.q);
             memset(ex->hold.qd, 0, sizeof ex->hold.qd);

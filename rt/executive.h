@@ -110,7 +110,8 @@ typedef struct executive {
     double dt;
 
     /* reference */
-    double t_prog;                     /* s along the program (while running) */
+    double t_prog;                     /* s along the program (while running) = prog_cycles·dt */
+    int64_t prog_cycles;               /* cycles since START (skipped ones included) */
     irb140_reference ref;              /* the reference of this cycle */
     irb140_reference hold;             /* held when ACTIVE and not running */
     int move_to_start;                 /* a MoveJ to the program's start is running */

@@ -36,9 +36,8 @@ if [[ $realtime -eq 1 ]]; then
   rt_args+=(--missing-limit 10)
   chrt -f 70 true 2>/dev/null && chrt_plant=(chrt -f 70)
 else
-  # lockstep: one plant period per SYNC, deterministic, as fast as the two processes go;
-  # 20 kHz inner steps keep the plant's own integration error below the controller's
-  plant_args+=(--lockstep --inner-step 5e-5)
+  # lockstep: one plant period per SYNC, deterministic, as fast as the two processes go
+  plant_args+=(--lockstep)
   rt_args+=(--lockstep --priority 0)
 fi
 

@@ -17,6 +17,10 @@ foreach(src ${IRB140_TEST_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE irb140_testutil)
   # tests of a program's internals link that program's core library
+  if(name MATCHES "^test_internal_")
+    # white-box tests of the library's internal helpers
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+  endif()
   if(name MATCHES "^test_rt_" AND TARGET irb140_rt_core)
     target_link_libraries(${name} PRIVATE irb140_rt_core)
   endif()

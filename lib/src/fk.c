@@ -16,8 +16,8 @@ int irb140_fk(const irb140_model *m, irb140_data *data, const double *q, irb140_
     F[0] = identity;
     for (int i = 0; i < n; ++i) {
         const irb140_link *l = &m->link[i];
-        const double th = q[i] + l->theta_offset;
-        const double ct = cos(th), st = sin(th);
+        double st, ct;
+        irb140_sincos(q[i] + l->theta_offset, &st, &ct);
         const double ca = m->derived.ca[i], sa = m->derived.sa[i];
         const double *R = F[i].R;
         double *Rn = F[i + 1].R;

@@ -52,6 +52,43 @@ static inline void sym3_mul_v(const double I[6], const double x[3], double y[3])
     y[0] = a; y[1] = b; y[2] = c;
 }
 
+/*
+ * sin and cos of a joint angle together, without libm's general machinery: Cody–Waite
+ * reduction by π/2 (two-part constant: exact for |x| < 2^20·π/2) and fdlibm's minimax
+ * kernels on [−π/4, π/4]; within 1 ulp of libm (tests/test_kinematics.c). Outside
+ * |x| < 1e5 (never a joint angle) it falls back to libm.
+ */
+static inline void irb140_sincos(double x, double *s, double *c)
+{
+    if (!(fabs(x) < 1e5)) {
+        *s = sin(x);
+        *c = cos(x);
+        return;
+    }
+    static const double two_over_pi = 6.36619772367581382433e-01;
+    static const double pio2_1 = 1.57079632673412561417e+00;  /* first 33 bits of π/2 */
+    static const double pio2_1t = 6.07710050650619224932e-11; /* π/2 − pio2_1 */
+    const double k = nearbyint(x * two_over_pi);
+    const double r = (x - k * pio2_1) - k * pio2_1t;
+    const double z = r * r;
+    /* fdlibm __kernel_sin / __kernel_cos coefficients */
+    const double sr = r + r * z * (-1.66666666666666324348e-01 +
+                      z * (8.33333333332248946124e-03 + z * (-1.98412698298579493134e-04 +
+                      z * (2.75573137070700676789e-06 + z * (-2.50507602534068634195e-08 +
+                      z * 1.58969099521155010221e-10)))));
+    const double cp = z * (4.16666666666666019037e-02 + z * (-1.38888888888741095749e-03 +
+                      z * (2.48015872894767294178e-05 + z * (-2.75573143513906633035e-07 +
+                      z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
+    const double hz = 0.5 * z, w = 1.0 - hz;
+    const double cr = w + (((1.0 - w) - hz) + z * cp);
+    switch (((long)k) & 3) {
+    case 0: *s = sr; *c = cr; break;
+    case 1: *s = cr; *c = -sr; break;
+    case 2: *s = -sr; *c = -cr; break;
+    default: *s = -cr; *c = sr; break;
+    }
+}
+
 /* Rotation B_{i-1} <- B_i of joint i: Rx(α_{i-1})·Rz(θ_i), row-major. */
 static inline void joint_rotation(double ca, double sa, double ct, double st, double E[9])
 {

@@ -15,8 +15,9 @@ void irb140_internal_joint_rotations(const irb140_model *m, irb140_data *data, c
 {
     const irb140_model_derived *d = &m->derived;
     for (int i = 0; i < m->dof; ++i) {
-        const double th = q[i] + m->link[i].theta_offset;
-        joint_rotation(d->parent_ca[i], d->parent_sa[i], cos(th), sin(th), data->E[i]);
+        double st, ct;
+        irb140_sincos(q[i] + m->link[i].theta_offset, &st, &ct);
+        joint_rotation(d->parent_ca[i], d->parent_sa[i], ct, st, data->E[i]);
     }
 }
 
@@ -164,13 +165,6 @@ int irb140_coriolis(const irb140_model *m, irb140_data *data, const double *q, c
     static const double zeros[IRB140_MAX_DOF] = {0};
     const irb140_rnea_options opt = {0, 0, 1, 1, 1};
     return irb140_rnea_ext(m, data, q, qd, zeros, &opt, c);
-}
-
-int irb140_gravity(const irb140_model *m, irb140_data *data, const double *q, double *g)
-{
-    static const double zeros[IRB140_MAX_DOF] = {0};
-    const irb140_rnea_options opt = {0, 0, 0, 1, 1};
-    return irb140_rnea_ext(m, data, q, zeros, zeros, &opt, g);
 }
 
 int irb140_friction(const irb140_model *m, const double *qd, double *f)

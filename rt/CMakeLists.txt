@@ -11,6 +11,9 @@ add_executable(irb140-rt main.c)
 target_link_libraries(irb140-rt PRIVATE irb140_rt_lcm)
 set_target_properties(irb140-rt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/rt)
 
+add_executable(switch_check tests/switch_check.c)
+target_link_libraries(switch_check PRIVATE irb140_lcm m)
+
 add_executable(irb140-cmd cmd_main.c)
 target_link_libraries(irb140-cmd PRIVATE irb140_lcm m)
 set_target_properties(irb140-cmd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/rt)

@@ -29,7 +29,8 @@ chrt -f 70 true 2>/dev/null && chrt=(chrt -f 70)
   --watchdog 500 >"$work/plant.log" 2>&1 &
 pids+=($!)
 sleep 0.3
-"$build/rt/irb140-rt" --bus "$bus" --lcm "$lcm" --priority 80 --missing-limit 50 -q --rate 500 >"$work/rt.log" 2>&1 &
+"$build/rt/irb140-rt" --bus "$bus" --lcm "$lcm" --priority 80 --missing-limit 50 -q --rate 500 \
+  --log "$work/run.lcm" >"$work/rt.log" 2>&1 &
 rt_pid=$!
 pids+=($rt_pid)
 sleep 1
@@ -59,6 +60,7 @@ kill -0 "$rt_pid" 2>/dev/null && fail "the executive did not exit after shutdown
 wait "$rt_pid"; rc=$?
 [[ $rc -eq 0 ]] || fail "executive exit status $rc"
 grep -q "final state INACTIVE" "$work/rt.log" || fail "final state is not INACTIVE"
-# the switch to PID and back must not have made a torque jump: no saturation/fault happened
 grep -q "FAULT" "$work/rt.log" && fail "a FAULT happened"
+# the switch to the PID was bumpless (the torque step no bigger than the ordinary ones)
+"$build/rt/switch_check" "$work/run.lcm" || fail "controller switch not bumpless (see above)"
 echo "PASS"

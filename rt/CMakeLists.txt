@@ -33,6 +33,17 @@ if(IRB140_BUILD_TESTS)
   set_tests_properties(rt_thesis_pid_realtime PROPERTIES RUN_SERIAL TRUE TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS")
   add_test(NAME rt_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/commands.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 47404 7904)
   set_tests_properties(rt_commands PROPERTIES RUN_SERIAL TRUE)
+  # The bus-load check refuses a rate the configured bus cannot carry, and says why.
+  add_test(NAME rt_refuses_rate_over_busload
+    COMMAND irb140-rt --bus udp://239.255.40.1:47480 --rate 4000 --duration 0.1 --priority 0 -q)
+  set_tests_properties(rt_refuses_rate_over_busload PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME rt_refuses_rate_over_busload_message
+    COMMAND irb140-rt --bus udp://239.255.40.1:47481 --rate 4000 --duration 0.1 --priority 0 -q)
+  set_tests_properties(rt_refuses_rate_over_busload_message PROPERTIES
+    PASS_REGULAR_EXPRESSION "error: --rate 4000 Hz does not fit CAN FD 1/5 Mbit/s.*at most 10[0-9][0-9] Hz")
+  # Bad options are refused with the option named.
+  add_test(NAME rt_bad_option COMMAND irb140-rt --omega nan)
+  set_tests_properties(rt_bad_option PROPERTIES PASS_REGULAR_EXPRESSION "--omega: 'nan' is not a number")
   set_tests_properties(rt_thesis_ctc_lockstep rt_thesis_pid_lockstep rt_thesis_ctc_realtime rt_commands
     PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS")
 endif()

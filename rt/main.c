@@ -49,6 +49,8 @@ static const char usage_text[] =
     "      --telemetry-every N publish the state channels every N-th cycle (default 1)\n"
     "      --missing-limit N   FAULT after N consecutive cycles without a drive's feedback (default 3)\n"
     "      --stats-hz HZ       rate of IRB140_LOOP_STATS windows (default 10)\n"
+    "      --bitrate N/D       CAN FD nominal/data bit rates in Mbit/s for the bus-load check (default 1/5)\n"
+    "      --ignore-busload    user-space bus only: run a rate the configured bit rates could not carry\n"
     "  -q, --quiet             no per-second lines\n"
     "  -h, --help\n"
     "\n"
@@ -67,7 +69,8 @@ static void on_signal(int sig)
 typedef struct options {
     const char *bus, *model, *drives, *profile, *program, *lcm, *log;
     int controller, waits, priority, cpu, lockstep, activate, start, exit_when_done, telemetry_every, quiet;
-    int missing_limit;
+    int missing_limit, ignore_busload;
+    double nominal_bitrate, data_bitrate;
     double omega, rate, duration, stats_hz;
 } options;
 
@@ -86,7 +89,7 @@ static int parse_double(const char *opt, const char *text, double lo, double hi,
 
 static int parse_options(int argc, char **argv, options *o)
 {
-    enum { O_WAITS = 256, O_PRIO, O_CPU, O_ACT, O_START, O_EXIT, O_TELE, O_MISSING, O_STATS };
+    enum { O_WAITS = 256, O_PRIO, O_CPU, O_ACT, O_START, O_EXIT, O_TELE, O_MISSING, O_STATS, O_BITRATE, O_IGNORE_BL };
     static const struct option longs[] = {
         {"bus", required_argument, 0, 'b'},      {"model", required_argument, 0, 'm'},
         {"drives", required_argument, 0, 'd'},   {"profile", required_argument, 0, 'p'},
@@ -99,6 +102,7 @@ static int parse_options(int argc, char **argv, options *o)
         {"start", no_argument, 0, O_START},      {"exit-when-done", no_argument, 0, O_EXIT},
         {"telemetry-every", required_argument, 0, O_TELE}, {"quiet", no_argument, 0, 'q'},
         {"missing-limit", required_argument, 0, O_MISSING}, {"stats-hz", required_argument, 0, O_STATS},
+        {"bitrate", required_argument, 0, O_BITRATE}, {"ignore-busload", no_argument, 0, O_IGNORE_BL},
         {"help", no_argument, 0, 'h'},           {0, 0, 0, 0}};
     memset(o, 0, sizeof *o);
     o->controller = IRB140_CTRL_CTC;
@@ -108,6 +112,8 @@ static int parse_options(int argc, char **argv, options *o)
     o->cpu = -1;
     o->telemetry_every = 1;
     o->stats_hz = 10.0;
+    o->nominal_bitrate = 1e6;
+    o->data_bitrate = 5e6;
     o->lcm = "udpm://239.255.76.67:7667?ttl=0";
     int c;
     double v;
@@ -142,6 +148,19 @@ static int parse_options(int argc, char **argv, options *o)
         case O_TELE: if (parse_double("--telemetry-every", optarg, 1, 1e6, &v)) return -1; o->telemetry_every = (int)v; break;
         case O_MISSING: if (parse_double("--missing-limit", optarg, 1, 1000, &v)) return -1; o->missing_limit = (int)v; break;
         case O_STATS: if (parse_double("--stats-hz", optarg, 0.1, 100, &o->stats_hz)) return -1; break;
+        case O_BITRATE: {
+            double nominal, data;
+            char extra;
+            if (sscanf(optarg, "%lf/%lf%c", &nominal, &data, &extra) != 2 || !(nominal >= 0.01 && nominal <= 1) ||
+                !(data >= nominal && data <= 12)) {
+                fprintf(stderr, "irb140-rt: --bitrate: '%s' is not NOMINAL/DATA in Mbit/s (0.01..1 / up to 12)\n", optarg);
+                return -1;
+            }
+            o->nominal_bitrate = nominal * 1e6;
+            o->data_bitrate = data * 1e6;
+            break;
+        }
+        case O_IGNORE_BL: o->ignore_busload = 1; break;
         case 'q': o->quiet = 1; break;
         case 'h': fputs(usage_text, stdout); exit(0);
         default: fputs(usage_text, stderr); return -1;
@@ -239,22 +258,29 @@ int main(int argc, char **argv)
     static setup s;
     if (load_setup(&o, &s)) return 1;
 
-    const irb140_can_timing timing = {1e6, 5e6};
-    int rc = irb140_busload_check(&timing, s.model.dof, o.rate, 0.9);
-    if (rc) {
-        irb140_busload bl;
-        irb140_busload_cycle(&timing, IRB140_LAYOUT_PROTOCOL, s.model.dof, o.rate, 0.1, 0.9, &bl);
-        fprintf(stderr, "irb140-rt: --rate %g Hz does not fit CAN FD 1/5 Mbit/s: a cycle takes %.0f us (%.0f%%), "
-                        "at most %.0f Hz at 90%% load\n", o.rate, bl.cycle_time * 1e6, bl.utilisation * 100, bl.max_rate);
-        return 1;
-    }
-
     static drive_bus bus;
-    rc = drive_bus_open(&bus, o.bus, &s.drives);
+    int rc = drive_bus_open(&bus, o.bus, &s.drives);
     if (rc) {
         fprintf(stderr, "irb140-rt: irb140_can_open(%s): %s%s%s\n", o.bus ? o.bus : "auto", irb140_strerror(rc),
                 rc == IRB140_E_SYSTEM ? ": " : "", rc == IRB140_E_SYSTEM ? strerror(errno) : "");
         return 1;
+    }
+    /* the rate must fit the configured bus (worst case, stuffing included) */
+    const irb140_can_timing timing = {o.nominal_bitrate, o.data_bitrate};
+    rc = irb140_busload_check(&timing, s.model.dof, o.rate, 0.9);
+    if (rc) {
+        irb140_busload bl;
+        irb140_busload_cycle(&timing, IRB140_LAYOUT_PROTOCOL, s.model.dof, o.rate, 0.1, 0.9, &bl);
+        const int virtual_bus = irb140_can_backend_of(bus.bus) == IRB140_CAN_BACKEND_UDP;
+        fprintf(stderr, "irb140-rt: %s: --rate %g Hz does not fit CAN FD %g/%g Mbit/s: a cycle takes %.0f us (%.0f%%), "
+                        "at most %.0f Hz at 90%% load\n", o.ignore_busload && virtual_bus ? "warning" : "error",
+                o.rate, o.nominal_bitrate / 1e6, o.data_bitrate / 1e6, bl.cycle_time * 1e6, bl.utilisation * 100,
+                bl.max_rate);
+        if (!(o.ignore_busload && virtual_bus)) {
+            if (o.ignore_busload) fprintf(stderr, "irb140-rt: --ignore-busload applies to the user-space bus only\n");
+            drive_bus_close(&bus);
+            return 1;
+        }
     }
     printf("irb140-rt: bus %s (%s), %s at %g Hz%s, program \"%s\" (%d segments, %.1f s)\n", irb140_can_spec(bus.bus),
            irb140_can_backend_name(bus.bus), o.controller == IRB140_CTRL_CTC ? "CTC" : o.controller == IRB140_CTRL_PID ? "PID" : "PD+G",

@@ -25,6 +25,10 @@ endif()
 if(IRB140_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen allocates by hand under ASan (__SANITIZE_ADDRESS__) but not in Debian's prebuilt
+  # libceres, which shares its template instantiations: keep both on glibc's (16-byte
+  # aligned) malloc, or a matrix allocated on one side is freed on the other.
+  add_compile_definitions($<$<COMPILE_LANGUAGE:CXX>:EIGEN_MALLOC_ALREADY_ALIGNED=1>)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

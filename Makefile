@@ -4,7 +4,7 @@ BUILD_ASAN ?= build-asan
 JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_ARGS ?=
 
-.PHONY: all deps configure build run demo-kin test test-asan bench clean
+.PHONY: all deps configure build run demo-kin identify test test-asan bench clean
 
 all: build
 
@@ -36,6 +36,10 @@ test-asan: deps
 	cmake -S . -B $(BUILD_ASAN) -G Ninja -DCMAKE_BUILD_TYPE=Debug -DIRB140_SANITIZE=ON -DIRB140_BUILD_BENCH=OFF $(CMAKE_ARGS)
 	cmake --build $(BUILD_ASAN) -j $(JOBS)
 	ctest --test-dir $(BUILD_ASAN) --output-on-failure --no-tests=error -j $(JOBS)
+
+# identification on the realistic plant: excitation, logs, irb140-ident, validation, closing the loop
+identify: build
+	scripts/identify.sh $(BUILD)
 
 bench: build
 	@for b in $(BUILD)/bench/bench-*; do echo "== $$b"; $$b || exit 1; done

@@ -90,6 +90,7 @@ if(IRB140_BUILD_TESTS)
   add_test(NAME package_downstream
     COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSRC=${CMAKE_CURRENT_LIST_DIR}/test-downstream
             -DWORK=${PROJECT_BINARY_DIR}/package-test -DGENERATOR=${CMAKE_GENERATOR}
-            -DHAVE_LCM=${IRB140_HAVE_LCM} -P ${CMAKE_CURRENT_LIST_DIR}/test-downstream/run.cmake)
+            -DHAVE_LCM=${IRB140_HAVE_LCM} "-DEXTRA_FLAGS=$<$<BOOL:${IRB140_SANITIZE}>:-fsanitize=address,undefined>"
+            -P ${CMAKE_CURRENT_LIST_DIR}/test-downstream/run.cmake)
   set_tests_properties(package_downstream PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "package test passed")
 endif()

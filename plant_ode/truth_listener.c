@@ -113,7 +113,7 @@ int main(int argc, char **argv)
     g_msgs = malloc(sizeof *g_msgs * MAX_MSGS);
     lcm_t *lcm = lcm_create(url);
     if (!g_msgs || !lcm) { fprintf(stderr, "truth-listener: lcm_create(\"%s\") failed\n", url); return 1; }
-    irb140_msg_plant_truth_t_subscribe(lcm, CHANNEL, on_truth, NULL);
+    irb140_msg_plant_truth_t_subscription_t *sub = irb140_msg_plant_truth_t_subscribe(lcm, CHANNEL, on_truth, NULL);
     const int64_t start_us = now_us();
 
     pid_t child = fork();
@@ -132,6 +132,7 @@ int main(int argc, char **argv)
     }
     for (int k = 0; k < 10; ++k) lcm_handle_timeout(lcm, 20); /* late datagrams */
     const int64_t end_us = now_us();
+    irb140_msg_plant_truth_t_unsubscribe(lcm, sub);
     lcm_destroy(lcm);
 
     int fail = 0;

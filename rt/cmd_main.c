@@ -66,6 +66,9 @@ static void on_status(const lcm_recv_buf_t *rbuf, const char *channel, const irb
     s->running = msg->running;
 }
 
+static int run(lcm_t *lcm, state *s, const irb140_msg_command_t *cmd, const char *raw, int status_only,
+               const char *wait_state, double timeout, const char *url);
+
 static double now_s(void)
 {
     struct timespec ts;
@@ -152,16 +155,29 @@ int main(int argc, char **argv)
         fprintf(stderr, "irb140-cmd: lcm_create(%s) failed\n", url);
         return 2;
     }
-    irb140_msg_command_reply_t_subscribe(lcm, "IRB140_COMMAND_REPLY", on_reply, &s);
-    irb140_msg_exec_status_t_subscribe(lcm, "IRB140_EXEC_STATUS", on_status, &s);
+    irb140_msg_command_reply_t_subscription_t *sub_reply =
+        irb140_msg_command_reply_t_subscribe(lcm, "IRB140_COMMAND_REPLY", on_reply, &s);
+    irb140_msg_exec_status_t_subscription_t *sub_status =
+        irb140_msg_exec_status_t_subscribe(lcm, "IRB140_EXEC_STATUS", on_status, &s);
+    int rc = run(lcm, &s, &cmd, raw, status_only, wait_state, timeout, url);
+    irb140_msg_command_reply_t_unsubscribe(lcm, sub_reply);
+    irb140_msg_exec_status_t_unsubscribe(lcm, sub_status);
+    lcm_destroy(lcm);
+    return rc;
+}
+
+static int run(lcm_t *lcm, state *s, const irb140_msg_command_t *cmdp, const char *raw, int status_only,
+               const char *wait_state, double timeout, const char *url)
+{
+    irb140_msg_command_t cmd = *cmdp;
     if (status_only) {
         double end = now_s() + timeout;
-        while (!s.state[0] && now_s() < end) lcm_handle_timeout(lcm, 50);
-        if (!s.state[0]) {
+        while (!s->state[0] && now_s() < end) lcm_handle_timeout(lcm, 50);
+        if (!s->state[0]) {
             fprintf(stderr, "irb140-cmd: no status from the executive within %.1f s\n", timeout);
             return 3;
         }
-        printf("state %s%s%s%s\n", s.state, s.running ? " running" : "", s.fault[0] ? ": " : "", s.fault);
+        printf("state %s%s%s%s\n", s->state, s->running ? " running" : "", s->fault[0] ? ": " : "", s->fault);
         return 0;
     }
     if (raw) {
@@ -171,27 +187,26 @@ int main(int argc, char **argv)
             fprintf(stderr, "irb140-cmd: --raw: not hex\n");
             return 2;
         }
-        s.seq = -1;
+        s->seq = -1;
         lcm_publish(lcm, "IRB140_COMMAND", bytes, (unsigned)n);
     } else {
         irb140_msg_command_t_publish(lcm, "IRB140_COMMAND", &cmd);
     }
     const double end = now_s() + timeout;
-    while (!s.got_reply && now_s() < end) lcm_handle_timeout(lcm, 50);
-    if (!s.got_reply) {
+    while (!s->got_reply && now_s() < end) lcm_handle_timeout(lcm, 50);
+    if (!s->got_reply) {
         fprintf(stderr, "irb140-cmd: no reply within %.1f s (is irb140-rt running on %s?)\n", timeout, url);
         return 3;
     }
-    printf("%s%s%s\n", s.accepted ? "accepted" : "rejected", s.reason[0] ? ": " : "", s.reason);
-    if (s.accepted && wait_state) {
+    printf("%s%s%s\n", s->accepted ? "accepted" : "rejected", s->reason[0] ? ": " : "", s->reason);
+    if (s->accepted && wait_state) {
         const double end2 = now_s() + timeout;
-        while (strcmp(s.state, wait_state) && now_s() < end2) lcm_handle_timeout(lcm, 50);
-        if (strcmp(s.state, wait_state)) {
-            fprintf(stderr, "irb140-cmd: state is %s, not %s, after %.1f s\n", s.state[0] ? s.state : "unknown",
+        while (strcmp(s->state, wait_state) && now_s() < end2) lcm_handle_timeout(lcm, 50);
+        if (strcmp(s->state, wait_state)) {
+            fprintf(stderr, "irb140-cmd: state is %s, not %s, after %.1f s\n", s->state[0] ? s->state : "unknown",
                     wait_state, timeout);
             return 3;
         }
     }
-    lcm_destroy(lcm);
-    return s.accepted ? 0 : 1;
+    return s->accepted ? 0 : 1;
 }

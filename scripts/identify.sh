@@ -1,39 +1,121 @@
 #!/bin/sh
-# The identification recipe (docs/identification.md): excitation on the realistic plant with
-# the executive, LCM log, identification, validation on a second trajectory, and closing the
-# loop (thesis trajectory, CTC omega = 100, nominal vs identified model).
-# Usage: scripts/identify.sh [BUILD_DIR] [OUT_DIR]   (defaults: build, build/identify)
+# The identification recipe (docs/identification.md) against the real daemons: irb140-plant
+# (realistic drives, lockstep, ground truth to a file for scoring only) and irb140-rt (lockstep,
+# LCM log). Steps:
+#   1. controller model for the excitation: the nominal (thesis) model plus the drives' datasheet
+#      armature N^2*J_r (irb140-ident prior); nominal-model control cannot move the realistic wrist
+#   2. excitation trajectory, CTC omega = 100 with that model -> excitation.lcm
+#   3. irb140-ident identify -> identified.yaml, ident.txt, ident.csv (scored against the truth)
+#   4. validation trajectory (a second, different one), same controller -> validate.txt: torque
+#      prediction, identified vs nominal, and the raw error against the injected current noise
+#   5. closing the loop: the thesis trajectory, CTC omega = 100, (a) nominal thesis model,
+#      (b) identified model -> closing-the-loop.md (max / RMS TCP error; (b) must be >= 5x lower)
+# Usage: scripts/identify.sh [--short] [--port-base P] [BUILD_DIR] [OUT_DIR]
+#   defaults: build, BUILD_DIR/identify; --short: trajectories/excitation-short.yaml (20 s) and
+#   no reference rows (for the ctest)
+#   --port-base P: bus ports P+1..P+6 (udp://239.255.40.1), LCM ports 8100+(P-47600)+1..6;
+#   P in 47600, 47610, ..., 47690 (default 47600), so that concurrent runs never share a bus.
+# Exit status: 0 when every step ran and the closing-the-loop target was met.
 set -eu
+SHORT=0
+PORT_BASE=47600
+while [ $# -gt 0 ]; do
+    case $1 in
+    --short) SHORT=1; shift ;;
+    --port-base) PORT_BASE=$2; shift 2 ;;
+    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
+    -*) echo "identify.sh: unknown option $1" >&2; exit 2 ;;
+    *) break ;;
+    esac
+done
+case $PORT_BASE in
+    476[0-9]0) ;;
+    *) echo "identify.sh: --port-base must be one of 47600, 47610, ..., 47690" >&2; exit 2 ;;
+esac
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BUILD=${1:-build}
 OUT=${2:-$BUILD/identify}
 mkdir -p "$OUT"
+BUILD=$(cd "$BUILD" && pwd)
+OUT=$(cd "$OUT" && pwd)
+cd "$ROOT"
 PLANT=$BUILD/plant_ode/irb140-plant
 RT=$BUILD/rt/irb140-rt
 ID=$BUILD/tools/ident/irb140-ident
+for b in "$PLANT" "$RT" "$ID"; do
+    [ -x "$b" ] || { echo "identify.sh: $b not built" >&2; exit 2; }
+done
 D="-d models/irb140-drives.yaml -p realistic"
+TRUTH="--truth-model models/irb140.yaml --truth-drives models/irb140-drives.yaml --truth-profile realistic"
+EXCITATION=trajectories/excitation.yaml
+[ $SHORT = 1 ] && EXCITATION=trajectories/excitation-short.yaml
 
-run() { # run NAME PORT PROGRAM CONTROLLER [rt options...]
-    name=$1; port=$2; prog=$3; ctrl=$4; shift 4
-    B="udp://239.255.40.1:$port"; U="udpm://239.255.76.67:$((port + 100))?ttl=0"
-    $PLANT --bus "$B" --lockstep -m models/irb140.yaml $D --truth "$OUT/$name.truth" &
-    pid=$!
+PLANT_PID=
+cleanup() { [ -n "$PLANT_PID" ] && kill "$PLANT_PID" 2>/dev/null; true; }
+trap cleanup EXIT INT TERM
+
+run() { # run NAME N PROGRAM [rt options...]: plant + executive on bus port PORT_BASE + N
+    name=$1; n=$2; prog=$3; shift 3
+    B="udp://239.255.40.1:$((PORT_BASE + n))"
+    U="udpm://239.255.76.67:$((8100 + PORT_BASE - 47600 + n))?ttl=0"
+    rm -f "$OUT/$name.lcm" "$OUT/$name.truth"
+    $PLANT --bus "$B" --lockstep -m models/irb140.yaml $D --truth "$OUT/$name.truth" > "$OUT/$name.plant.txt" 2>&1 &
+    PLANT_PID=$!
+    status=0
     $RT --bus "$B" --lockstep --start --exit-when-done --priority 0 --lcm "$U" --log "$OUT/$name.lcm" \
-        $D -q --program "$prog" --controller "$ctrl" "$@" > "$OUT/$name.rt.txt" 2>&1 || status=$?
-    kill "$pid" 2>/dev/null || true
-    wait "$pid" 2>/dev/null || true
-    tail -n 20 "$OUT/$name.rt.txt"
-    return ${status:-0}
+        $D -q --program "$prog" "$@" > "$OUT/$name.rt.txt" 2>&1 || status=$?
+    kill "$PLANT_PID" 2>/dev/null || true
+    wait "$PLANT_PID" 2>/dev/null || true
+    PLANT_PID=
+    if [ $status != 0 ] || ! grep -q "program completed" "$OUT/$name.rt.txt"; then
+        echo "identify.sh: the $name run failed (status $status):" >&2
+        tail -n 20 "$OUT/$name.rt.txt" >&2
+        exit 1
+    fi
+    grep "max TCP position error" "$OUT/$name.rt.txt"
+}
+tcp() { # max and RMS TCP error [um] over the whole program, from the executive's summary
+    awk '$1 == "all" { print $2, $3; exit }' "$OUT/$1.rt.txt"
 }
 
-echo "== excitation (PD + gravity, nominal model)"
-run excitation 47301 trajectories/excitation.yaml pdg
+echo "== controller model for the excitation: nominal + datasheet armature"
+$ID prior $D -o "$OUT/controller-prior.yaml"
+echo "== excitation ($EXCITATION; CTC omega = 100, nominal model + armature)"
+run excitation 1 $EXCITATION --controller ctc --omega 100 --model "$OUT/controller-prior.yaml"
 echo "== identification"
-$ID identify "$OUT/excitation.lcm" $D -o "$OUT/identified.yaml" --report "$OUT/ident.txt" --csv "$OUT/ident.csv" \
-    --truth-model models/irb140.yaml --truth-drives models/irb140-drives.yaml --truth-profile realistic
-echo "== validation"
-run validation 47302 trajectories/validation.yaml pdg
+$ID identify "$OUT/excitation.lcm" $D -m "$OUT/controller-prior.yaml" -o "$OUT/identified.yaml" \
+    --report "$OUT/ident.txt" --csv "$OUT/ident.csv" $TRUTH > "$OUT/identify.out.txt"
+grep -E "^irb140-ident:|^base parameters:|^WLS|^Ceres|^largest|^time per stage" "$OUT/identify.out.txt"
+echo "== validation (trajectories/validation.yaml, same controller)"
+run validation 2 trajectories/validation.yaml --controller ctc --omega 100 --model "$OUT/controller-prior.yaml"
 $ID validate "$OUT/validation.lcm" --model "$OUT/identified.yaml" $D \
-    --noise-drives models/irb140-drives.yaml --noise-profile realistic
+    --noise-drives models/irb140-drives.yaml --noise-profile realistic --max-noise-ratio 1.2 | tee "$OUT/validate.txt"
 echo "== closing the loop: thesis trajectory, CTC omega = 100"
-run ctc-nominal 47303 trajectories/thesis.yaml ctc --omega 100
-run ctc-identified 47304 trajectories/thesis.yaml ctc --omega 100 --model "$OUT/identified.yaml"
+run ctc-nominal 3 trajectories/thesis.yaml --controller ctc --omega 100
+run ctc-identified 4 trajectories/thesis.yaml --controller ctc --omega 100 --model "$OUT/identified.yaml"
+if [ $SHORT = 0 ]; then
+    # references (not part of the target): what the datasheet armature alone gives, and the
+    # plant's true model (rigid bodies + every drive term; known only in simulation)
+    $ID prior $D --friction -o "$OUT/plant-true-model.yaml" > /dev/null
+    run ctc-prior 5 trajectories/thesis.yaml --controller ctc --omega 100 --model "$OUT/controller-prior.yaml"
+    run ctc-true 6 trajectories/thesis.yaml --controller ctc --omega 100 --model "$OUT/plant-true-model.yaml"
+fi
+set -- $(tcp ctc-nominal) $(tcp ctc-identified)
+{
+    echo "| controller model (CTC omega = 100, realistic plant) | max TCP error [um] | RMS TCP error [um] |"
+    echo "|---|---|---|"
+    echo "| (a) nominal thesis model | $1 | $2 |"
+    echo "| (b) identified model | $3 | $4 |"
+    if [ $SHORT = 0 ]; then
+        echo "| reference: nominal + datasheet armature (the excitation's controller) | $(tcp ctc-prior | sed 's/ / | /') |"
+        echo "| reference: the plant's true model (simulation only) | $(tcp ctc-true | sed 's/ / | /') |"
+    fi
+    awk -v a="$1" -v b="$3" -v c="$2" -v d="$4" \
+        'BEGIN { printf "\nmax error ratio (a)/(b) = %.1f, RMS ratio %.1f (target: max ratio >= 5)\n", a / b, c / d }'
+} > "$OUT/closing-the-loop.md"
+cat "$OUT/closing-the-loop.md"
+awk -v a="$1" -v b="$3" 'BEGIN { exit !(a >= 5 * b) }' || {
+    echo "identify.sh: closing the loop: the identified model is not 5x better" >&2
+    exit 1
+}
+echo "identify.sh: done; outputs in $OUT"

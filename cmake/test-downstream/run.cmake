@@ -1,6 +1,6 @@
 # package_downstream: cmake --install into WORK/prefix, then build and run main.c against it
 # with find_package(irb140) (CMake) and with pkg-config.
-# cmake -DBUILD=.. -DSRC=.. -DWORK=.. -DGENERATOR=.. -DHAVE_LCM=ON|OFF -P run.cmake
+# cmake -DBUILD=.. -DSRC=.. -DWORK=.. -DGENERATOR=.. -DHAVE_LCM=ON|OFF [-DEXTRA_FLAGS=..] -P run.cmake
 set(prefix ${WORK}/prefix)
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
@@ -28,7 +28,10 @@ run(${prefix}/bin/irb140-kin fk 0 0 0 0 0 0)
 
 # 1. CMake: find_package(irb140) with the imported targets.
 set(lcm_opt -DWITH_LCM=${HAVE_LCM})
-run(${CMAKE_COMMAND} -S ${SRC} -B ${WORK}/cmake-build -G ${GENERATOR} -DCMAKE_PREFIX_PATH=${prefix} ${lcm_opt})
+# a sanitizer build installs instrumented libraries: their users must link the runtimes too
+separate_arguments(extra UNIX_COMMAND "${EXTRA_FLAGS}")
+run(${CMAKE_COMMAND} -S ${SRC} -B ${WORK}/cmake-build -G ${GENERATOR} -DCMAKE_PREFIX_PATH=${prefix} ${lcm_opt}
+    "-DCMAKE_C_FLAGS=${EXTRA_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${EXTRA_FLAGS}")
 run(${CMAKE_COMMAND} --build ${WORK}/cmake-build)
 run(${WORK}/cmake-build/downstream)
 message(STATUS "find_package: ${out}")
@@ -50,7 +53,7 @@ run(${PKG_CONFIG} --cflags ${pcs})
 separate_arguments(cflags UNIX_COMMAND "${out}")
 run(${PKG_CONFIG} --libs --static ${pcs})
 separate_arguments(libs UNIX_COMMAND "${out}")
-run(${CC} -std=c99 -Wall -Werror ${defs} ${cflags} ${SRC}/main.c -o ${WORK}/pc-downstream ${libs})
+run(${CC} -std=c99 -Wall -Werror ${extra} ${defs} ${cflags} ${SRC}/main.c -o ${WORK}/pc-downstream ${libs})
 run(${WORK}/pc-downstream)
 message(STATUS "pkg-config: ${out}")
 if(NOT out MATCHES "home 0.515 0.000 0.712")

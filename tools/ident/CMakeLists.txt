@@ -59,4 +59,37 @@ if(IRB140_BUILD_TESTS)
   add_test(NAME ident.excite COMMAND irb140-ident excite --out ${_w}/excite-test.yaml --starts 1 --iterations 5
            -d ${_m}/irb140-drives.yaml -p realistic)
   set_tests_properties(ident.excite PROPERTIES PASS_REGULAR_EXPRESSION "condition number")
+  # realistic profile, offline: CTC with the nominal model + datasheet armature moves every
+  # joint (the nominal model alone cannot move the wrist); the identified model's raw torque
+  # prediction on a second trajectory is within 1.2x the injected current-noise floor
+  set(_dr -d ${_m}/irb140-drives.yaml -p realistic)
+  add_test(NAME ident.prior-realistic COMMAND irb140-ident prior ${_dr} -o ${_w}/prior-realistic.yaml)
+  set_tests_properties(ident.prior-realistic PROPERTIES FIXTURES_SETUP ident_prior PASS_REGULAR_EXPRESSION "armature 1.671")
+  add_test(NAME ident.synth-realistic COMMAND irb140-ident synth -P ${_t}/excitation.yaml -o ${_w}/realistic.lcm ${_dr}
+           -m ${_w}/prior-realistic.yaml -c ctc --omega 100)
+  add_test(NAME ident.synth-realistic-val COMMAND irb140-ident synth -P ${_t}/validation.yaml -o ${_w}/realistic-val.lcm
+           ${_dr} -m ${_w}/prior-realistic.yaml -c ctc --omega 100 --seed 5)
+  set_tests_properties(ident.synth-realistic ident.synth-realistic-val PROPERTIES FIXTURES_REQUIRED ident_prior
+                       FIXTURES_SETUP ident_realistic)
+  add_test(NAME ident.identify-realistic
+           COMMAND sh -c "rm -f \"$2\" && \"$1\" identify \"$3\" -d \"$4/irb140-drives.yaml\" -p realistic -m \"$5\" -o \"$2\" --truth-model \"$4/irb140.yaml\" --truth-drives \"$4/irb140-drives.yaml\" --truth-profile realistic && test -s \"$2\""
+           sh ${_id} ${_w}/realistic-identified.yaml ${_w}/realistic.lcm ${_m} ${_w}/prior-realistic.yaml)
+  set_tests_properties(ident.identify-realistic PROPERTIES FIXTURES_REQUIRED "ident_prior;ident_realistic"
+                       FIXTURES_SETUP ident_realistic_model PASS_REGULAR_EXPRESSION "equations kept \\(joints: [1-9][0-9]+ [1-9][0-9]+ [1-9][0-9]+ [1-9][0-9]+ [1-9][0-9]+ [1-9][0-9]+\\).*model written")
+  add_test(NAME ident.noise-floor-realistic
+           COMMAND irb140-ident validate ${_w}/realistic-val.lcm --model ${_w}/realistic-identified.yaml ${_dr}
+                   --noise-drives ${_m}/irb140-drives.yaml --noise-profile realistic --max-noise-ratio 1.2)
+  set_tests_properties(ident.noise-floor-realistic PROPERTIES FIXTURES_REQUIRED "ident_realistic;ident_realistic_model"
+                       PASS_REGULAR_EXPRESSION "mean relative error")
+  # end to end against the daemons (scripts/identify.sh --short): irb140-plant (realistic,
+  # lockstep) + irb140-rt (lockstep, LCM log), identify from 20 s of excitation, validation
+  # within 1.2x the noise floor, closing the loop (identified >= 5x lower max TCP error).
+  # Ports: bus 47651..47655, LCM 8151..8155 (tools/ident/ owns bus 47600-47699, LCM 8100-8199;
+  # scripts/identify.sh's default, make identify, uses 47601.., 8101..).
+  if(TARGET irb140-plant AND TARGET irb140-rt)
+    add_test(NAME ident.e2e-daemons
+             COMMAND ${PROJECT_SOURCE_DIR}/scripts/identify.sh --short --port-base 47650 ${PROJECT_BINARY_DIR} ${_w}/e2e)
+    set_tests_properties(ident.e2e-daemons PROPERTIES RUN_SERIAL TRUE TIMEOUT 300
+                         PASS_REGULAR_EXPRESSION "identify.sh: done")
+  endif()
 endif()

@@ -37,12 +37,15 @@ struct Options {
     double vmin = 0.05;      // rad/s: rows of joints slower than this (near reversals) are dropped
     double shift = 0.5;      // samples: torque of sample k is taken at k + shift (see docs)
     double min_seconds = 5.0;
+    double rate = 0.0;       // Hz: time = cycle/rate (0: from the log, see read_joint_states)
     double max_cond = 1e4;   // column-scaled condition number above which the data do not excite
     bool use_current = false;// torque = N·k_t·current with the drive file's gains
     bool refine = true;      // Ceres refinement
+    int max_iterations = 100; // Ceres
     double huber = 3.0;      // robust loss scale, in units of each joint's σ
     double prior = 1e-3;     // weight of the prior (nominal model) relative to the data
     int threads = 1;
+    double min_extent = 1e-3; // m: lower bound of each link's mass-distribution extent (Ceres)
 };
 
 // Filtered, decimated data ready for the regressor.

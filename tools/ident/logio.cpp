@@ -6,10 +6,12 @@
 #include <map>
 #include <lcm/eventlog.h>
 #include "irb140_msg_joint_state_t.h"
+#include "irb140_msg_loop_stats_t.h"
 
 namespace ident {
 
-bool read_joint_states(const std::string &path, const std::string &channel, Series &out, std::string &err)
+bool read_joint_states(const std::string &path, const std::string &channel, Series &out, std::string &err,
+                       double rate)
 {
     out = Series();
     lcm_eventlog_t *log = lcm_eventlog_create(path.c_str(), "r");
@@ -23,6 +25,13 @@ bool read_joint_states(const std::string &path, const std::string &channel, Seri
     for (lcm_eventlog_event_t *ev; (ev = lcm_eventlog_read_next_event(log)) != nullptr; lcm_eventlog_free_event(ev)) {
         ++events;
         const std::string ch(ev->channel, (size_t)ev->channellen);
+        if (ch == "IRB140_LOOP_STATS" && !(out.log_rate > 0.0)) {
+            irb140_msg_loop_stats_t ls;
+            if (irb140_msg_loop_stats_t_decode(ev->data, 0, ev->datalen, &ls) >= 0) {
+                if (std::isfinite(ls.rate_hz) && ls.rate_hz > 0.0) out.log_rate = ls.rate_hz;
+                irb140_msg_loop_stats_t_decode_cleanup(&ls);
+            }
+        }
         if (ch != channel) {
             others[ch]++;
             continue;
@@ -67,6 +76,17 @@ bool read_joint_states(const std::string &path, const std::string &channel, Seri
         err += ")";
         return false;
     }
+    // Time base: the control cycle at the loop's nominal rate (--rate, else the executive's
+    // IRB140_LOOP_STATS). utime is wall-clock time at publishing: in lockstep the loop runs as
+    // fast as the plant, so utime says nothing about simulated time.
+    if (!(rate > 0.0)) rate = out.log_rate;
+    if (rate > 0.0) {
+        for (size_t k = 0; k < out.t.size(); ++k) out.t[k] = (double)(out.cycle[k] - out.cycle[0]) / rate;
+        out.period = 1.0 / rate;
+        out.time_base = "cycle";
+        return true;
+    }
+    out.time_base = "utime";
     std::vector<double> dt;
     for (size_t k = 1; k < out.t.size(); ++k) dt.push_back(out.t[k] - out.t[k - 1]);
     if (!dt.empty()) {

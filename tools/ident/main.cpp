@@ -25,6 +25,8 @@ static const char usage_text[] =
     "  validate LOG      torque prediction of --model (and --nominal) on another log\n"
     "  excite            write an optimised Fourier excitation program (--out FILE)\n"
     "  synth             simulate a program offline (CTC on a plant with drive terms) into an LCM log\n"
+    "  prior             write the nominal model with the drive file's datasheet terms (armature N^2*J_r)\n"
+    "                    as a controller model for the excitation run (--out FILE)\n"
     "\n"
     "Common options:\n"
     "  -m, --model FILE        geometry and prior (identify), model to validate (validate),\n"
@@ -36,10 +38,13 @@ static const char usage_text[] =
     "      --vmin RAD_S        drop equations of joints slower than this (default 0.05)\n"
     "      --shift SAMPLES     torque of sample k taken at k + SHIFT (default 0.5)\n"
     "      --use-current       torque = N*k_t*current with the drive file's gains\n"
+    "      --rate HZ           control rate: t = cycle/rate (default: the executive's IRB140_LOOP_STATS\n"
+    "                          rate_hz in the log, else the messages' utime)\n"
     "identify:\n"
     "  -o, --out FILE          identified model file (irb140-model/1, with armature, viscous, coulomb)\n"
     "      --report FILE       text report; --csv FILE  parameters and residuals as CSV\n"
     "      --no-refine         WLS only (no Ceres)\n"
+    "      --ceres-iterations N  limit of the Ceres refinement (default 100)\n"
     "      --max-cond C        column-scaled condition number limit (default 1e4)\n"
     "      --truth-model FILE  score against the plant's true parameters (with --truth-drives/--truth-profile)\n"
     "      --truth-drives FILE, --truth-profile NAME\n"
@@ -57,8 +62,11 @@ static const char usage_text[] =
     "      --plant-model FILE  rigid bodies of the plant (default: the built-in IRB 140)\n"
     "      faults for the bad-input tests: --stop-at S (end the log), --gap-at S (drop 5 cycles),\n"
     "      --nan-at S (a NaN torque), --synth-channel NAME (write another channel)\n"
+    "prior:\n"
+    "      --friction          also copy the drive file's viscous and Coulomb friction\n"
     "\n"
     "Examples:\n"
+    "  irb140-ident prior -d models/irb140-drives.yaml -p realistic -o ctrl.yaml\n"
     "  irb140-ident excite --out trajectories/excitation.yaml -d models/irb140-drives.yaml -p realistic\n"
     "  irb140-ident identify run.lcm -o identified.yaml --report ident.txt --csv ident.csv\n"
     "  irb140-ident validate val.lcm --model identified.yaml\n";
@@ -73,6 +81,7 @@ struct Args {
     double stop_at = -1, gap_at = -1, nan_at = -1;
     std::string synth_channel = "IRB140_JOINT_STATE";
     unsigned seed = 1;
+    bool friction = false;
 };
 
 static double now()
@@ -108,7 +117,7 @@ static int parse(int argc, char **argv, Args &a)
         fputs(usage_text, stdout);
         exit(0);
     }
-    if (a.cmd != "identify" && a.cmd != "validate" && a.cmd != "excite" && a.cmd != "synth") {
+    if (a.cmd != "identify" && a.cmd != "validate" && a.cmd != "excite" && a.cmd != "synth" && a.cmd != "prior") {
         fprintf(stderr, "irb140-ident: unknown command '%s'\n%s", a.cmd.c_str(), usage_text);
         return 2;
     }
@@ -136,7 +145,10 @@ static int parse(int argc, char **argv, Args &a)
         else if (k == "--vmin") { if (!num("--vmin", val(), 0, 100, a.o.vmin)) return 2; }
         else if (k == "--shift") { if (!num("--shift", val(), -5, 5, a.o.shift)) return 2; }
         else if (k == "--use-current") a.o.use_current = true;
+        else if (k == "--rate") { if (!num("--rate", val(), 1, 1e5, a.o.rate)) return 2; }
+        else if (k == "--friction") a.friction = true;
         else if (k == "--no-refine") a.o.refine = false;
+        else if (k == "--ceres-iterations") { if (!num(k.c_str(), val(), 1, 1e5, v)) return 2; a.o.max_iterations = (int)v; }
         else if (k == "--max-cond") { if (!num("--max-cond", val(), 1, 1e300, a.o.max_cond)) return 2; }
         else if (k == "--truth-model") a.truth_model = val();
         else if (k == "--truth-drives") a.truth_drives = val();
@@ -243,7 +255,7 @@ static int cmd_identify(Args &a)
     irb140_drive_profile gains;
     if (!load_model(a.model, nominal, err) || !load_drives(a.drives, a.profile, gains, err)) return die(err);
     Series s;
-    if (!read_joint_states(a.log, a.o.channel, s, err)) return die(err);
+    if (!read_joint_states(a.log, a.o.channel, s, err, a.o.rate)) return die(err);
     if (!check_series(s, a.o.min_seconds, err)) return die(a.log + ": " + err);
     stage("read");
     Data d;
@@ -291,9 +303,9 @@ static int cmd_identify(Args &a)
     char buf[1024];
     snprintf(buf, sizeof buf,
              "irb140-ident: %s: %zu samples at %.0f Hz (%.1f s); filter Butterworth order %d forward-backward, "
-             "fc %.3g Hz; decimated to %.0f Hz; %d equations kept (joints: %d %d %d %d %d %d)\n",
+             "fc %.3g Hz; decimated to %.0f Hz; %d equations kept (joints: %d %d %d %d %d %d); time base %s\n",
              a.log.c_str(), s.t.size(), 1.0 / s.period, (s.t.size() - 1) * s.period, a.o.order, a.o.fc, d.rate,
-             (int)st.A.rows(), w.rows[0], w.rows[1], w.rows[2], w.rows[3], w.rows[4], w.rows[5]);
+             (int)st.A.rows(), w.rows[0], w.rows[1], w.rows[2], w.rows[3], w.rows[4], w.rows[5], s.time_base.c_str());
     rep += buf;
     snprintf(buf, sizeof buf,
              "base parameters: %d of %d (QR with column pivoting); condition number of the stacked base regressor "
@@ -416,7 +428,7 @@ static int cmd_validate(Args &a)
         !load_drives(a.drives, a.profile, gains, err))
         return die(err);
     Series s;
-    if (!read_joint_states(a.log, a.o.channel, s, err)) return die(err);
+    if (!read_joint_states(a.log, a.o.channel, s, err, a.o.rate)) return die(err);
     if (!check_series(s, 1.0, err)) return die(a.log + ": " + err);
     Data d;
     if (!preprocess(s, a.o, &gains, d, err)) return die(a.log + ": " + err);
@@ -456,15 +468,19 @@ static int cmd_validate(Args &a)
         if (!load_drives(a.noise_drives, a.noise_profile, noise, err)) return die(err);
         for (int i = 0; i < 6; ++i) {
             const irb140_drive_params &p = noise.joint[i];
+            // the raw torque compared is interpolated between two samples (--shift): its noise is
+            // the per-sample noise times √((1−f)² + f²) (0.707 at the default shift of 0.5)
+            const double f = raw.shift - std::floor(raw.shift);
             floor_[i] = p.gear_ratio * p.torque_constant *
-                        std::sqrt(p.current_noise * p.current_noise + p.current_lsb * p.current_lsb / 12.0);
+                        std::sqrt(p.current_noise * p.current_noise + p.current_lsb * p.current_lsb / 12.0) *
+                        std::sqrt((1 - f) * (1 - f) + f * f);
         }
     }
     printf("irb140-ident validate: %s (%.1f s), model %s vs nominal %s\n", a.log.c_str(), (s.t.size() - 1) * s.period,
            a.model.c_str(), a.nominal.empty() ? "(built-in IRB 140)" : a.nominal.c_str());
     printf("joint | RMS torque | filtered error: nominal      identified      | raw error: identified%s\n",
            have_noise ? "  noise floor  ratio" : "");
-    bool ok = true;
+    bool ok = true, unscored = false;
     double sum_n = 0, sum_i = 0;
     for (int i = 0; i < 6; ++i) {
         const double rt = std::max(pi.rms_tau[i], 1e-12);
@@ -477,9 +493,17 @@ static int cmd_validate(Args &a)
             printf("  %9.4f  %5.3f", floor_[i], ratio);
             if (a.max_noise_ratio >= 0 && !(ratio <= a.max_noise_ratio)) ok = false;
         }
+        if (ri.n[i] == 0) {
+            printf("  (no equations: the joint is never faster than --vmin)");
+            if (a.max_noise_ratio >= 0) {
+                ok = false;
+                unscored = true;
+            }
+        }
         printf("\n");
     }
     printf("mean relative error: nominal %.3f %%, identified %.3f %%\n", 100 * sum_n / 6, 100 * sum_i / 6);
+    if (unscored) return die("a joint without equations cannot be scored against the noise floor");
     if (!ok) return die("torque prediction error above " + std::to_string(a.max_noise_ratio) + " x the noise floor");
     return 0;
 }
@@ -582,6 +606,40 @@ static int cmd_synth(Args &a)
     return 0;
 }
 
+// ---- prior -----------------------------------------------------------------------------
+
+// The nominal model plus what an integrator knows from the drive datasheets: the reflected
+// rotor inertia N²·J_r (gear ratio, rotor inertia). Friction only with --friction.
+static int cmd_prior(Args &a)
+{
+    std::string err;
+    if (a.out.empty()) return die("prior: --out FILE is required");
+    if (a.drives.empty()) return die("prior: --drives FILE is required");
+    irb140_model m;
+    irb140_drive_profile prof;
+    if (!load_model(a.model, m, err) || !load_drives(a.drives, a.profile, prof, err)) return die(err);
+    irb140_model with = m;
+    irb140_drive_apply_to_model(&prof, &with);
+    for (int i = 0; i < m.dof; ++i) {
+        m.link[i].armature = with.link[i].armature;
+        if (a.friction) {
+            m.link[i].viscous = with.link[i].viscous;
+            m.link[i].coulomb = with.link[i].coulomb;
+        }
+    }
+    irb140_error e;
+    char msg[800];
+    if (irb140_model_finalize(&m, &e) || irb140_model_save(&m, a.out.c_str(), &e)) {
+        irb140_error_format(&e, msg, sizeof msg);
+        unlink(a.out.c_str());
+        return die(std::string("prior: ") + msg);
+    }
+    printf("irb140-ident prior: %s: armature", a.out.c_str());
+    for (int i = 0; i < m.dof; ++i) printf(" %.4g", m.link[i].armature);
+    printf(" kg*m^2 (profile %s)%s\n", prof.name, a.friction ? ", with friction" : "");
+    return 0;
+}
+
 // ---- excite -----------------------------------------------------------------------------
 
 static int cmd_excite(Args &a)
@@ -636,6 +694,7 @@ int main(int argc, char **argv)
         if (a.cmd == "identify") return cmd_identify(a);
         if (a.cmd == "validate") return cmd_validate(a);
         if (a.cmd == "synth") return cmd_synth(a);
+        if (a.cmd == "prior") return cmd_prior(a);
         return cmd_excite(a);
     } catch (const std::exception &ex) {
         return die(ex.what());

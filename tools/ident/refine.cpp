@@ -155,12 +155,22 @@ struct DrivePrior {
     }
 };
 
-static double prior_scale(int j, double v)
+// Scale of the prior on parameter j (its standard deviation before the 1/√prior weight):
+// the nominal value, but at least a fraction of the nominal link's own size (mass, mass × 5 cm,
+// mean diagonal inertia about the frame origin), so that a link 1000× lighter than the base
+// (the wrist) gets a prior on its own scale, not the base's. Drive terms: at least 0.1 (armature,
+// kg·m²) and 1 (viscous, Coulomb). The weight is small (o.prior): it only holds the directions the
+// data do not determine.
+static double prior_scale(int j, double v, const Eigen::VectorXd &pi0)
 {
-    static const double link_floor[10] = {1.0, 0.1, 0.1, 0.1, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01};
-    static const double drive_floor[3] = {0.1, 1.0, 1.0};
-    const double f = j < 60 ? link_floor[j % 10] : drive_floor[(j - 60) % 3];
-    return std::max(std::fabs(v), f);
+    if (j >= 60) {
+        static const double drive_floor[3] = {0.1, 1.0, 1.0};
+        return std::max(std::fabs(v), drive_floor[(j - 60) % 3]);
+    }
+    const double *p = pi0.data() + 10 * (j / 10);
+    const double m = std::max(p[0], 1e-3), I = std::max((p[4] + p[7] + p[9]) / 3.0, 1e-9);
+    const double floor = j % 10 == 0 ? m : j % 10 <= 3 ? 0.05 * m : I;
+    return std::max(std::fabs(v), floor);
 }
 
 bool refine(const BaseParams &bp, const Stack &st, const WlsResult &w, const irb140_model &nominal,
@@ -199,7 +209,7 @@ bool refine(const BaseParams &bp, const Stack &st, const WlsResult &w, const irb
         auto *lp = new LinkPrior;
         for (int k = 0; k < 10; ++k) {
             lp->p0[k] = pi0(10 * j + k);
-            const double s = prior_scale(10 * j + k, pi0(10 * j + k));
+            const double s = prior_scale(10 * j + k, pi0(10 * j + k), pi0);
             lp->w[k] = sp / s;
             out.prior_std(10 * j + k) = s / sp;
         }
@@ -209,16 +219,39 @@ bool refine(const BaseParams &bp, const Stack &st, const WlsResult &w, const irb
         auto *dp = new DrivePrior;
         for (int k = 0; k < 18; ++k) {
             dp->p0[k] = pi0(60 + k);
-            const double s = prior_scale(60 + k, pi0(60 + k));
+            const double s = prior_scale(60 + k, pi0(60 + k), pi0);
             dp->w[k] = sp / s;
             out.prior_std(60 + k) = s / sp;
         }
         prob2.AddResidualBlock(new ceres::AutoDiffCostFunction<DrivePrior, 18, 18>(dp), nullptr, drive);
     }
     for (int k = 0; k < 18; ++k) prob2.SetParameterLowerBound(drive, k, 0.0);
+    // Bounds that keep every link a body of this robot's size (necessary conditions, far from
+    // the nominal values): mass 1 g..1 t; the log-Cholesky diagonal, the root of the second
+    // moment of the mass distribution about the COM per unit mass along (conditional) principal
+    // directions, between o.min_extent (1 mm) and 1 m; COM (t) and the off-diagonal terms
+    // (s, in m) within ±1 m. Without them the directions the data do not determine (the
+    // realistic wrist, whose armature is 1500× its link's inertia) drift: to a flat body on the
+    // triangle-inequality boundary, which the model validation rejects, or to overflow.
+    const double dmin = std::log(o.min_extent), dmax = 0.0;
+    for (int j = 0; j < 6; ++j) {
+        theta[j][0] = std::min(std::max(theta[j][0], 0.5 * std::log(1e-3)), 0.5 * std::log(1e3));
+        prob2.SetParameterLowerBound(theta[j], 0, 0.5 * std::log(1e-3));
+        prob2.SetParameterUpperBound(theta[j], 0, 0.5 * std::log(1e3));
+        for (int k = 1; k <= 3; ++k) {
+            theta[j][k] = std::min(std::max(theta[j][k], dmin + 1e-3), dmax - 1e-3);
+            prob2.SetParameterLowerBound(theta[j], k, dmin);
+            prob2.SetParameterUpperBound(theta[j], k, dmax);
+        }
+        for (int k = 4; k < 10; ++k) {
+            theta[j][k] = std::min(std::max(theta[j][k], -0.999), 0.999);
+            prob2.SetParameterLowerBound(theta[j], k, -1.0);
+            prob2.SetParameterUpperBound(theta[j], k, 1.0);
+        }
+    }
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_QR;
-    so.max_num_iterations = 100;
+    so.max_num_iterations = o.max_iterations;
     so.function_tolerance = 1e-10;
     so.gradient_tolerance = 1e-12;
     so.parameter_tolerance = 1e-10;

@@ -32,7 +32,7 @@ while [[ $# -gt 0 ]]; do
   esac
 done
 [[ "$build" = /* ]] || build="$top/$build"
-plant="$build/plant_ode/irb140-plant" rt="$build/rt/irb140-rt" sim="$build/tools/sim/irb140-sim"
+plant="$build/plant_ode/irb140-plant" rt="$build/rt/irb140-rt" sim="$build/tools/irb140-sim"
 ident="$build/tools/ident/irb140-ident"
 model="$top/models/irb140.yaml" drives="$top/models/irb140-drives.yaml"
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/bench-rt.XXXXXX")
@@ -101,8 +101,9 @@ run_executive() { # rate out_file rss_file_plant rss_file_rt
   sleep 0.5
   local prio_args=(--priority "$prio")
   [[ $chrt_ok = 1 ]] || prio_args=(--priority 0)
+  # the user-space bus has no bit rate: rates a real CAN FD bus could not carry are allowed here
   /usr/bin/time -v -o "$4" "$rt" --bus "$bus" --rate "$1" --start --duration "$dur" "${prio_args[@]}" \
-    --cpu "$cpu" --missing-limit 50 -q --lcm "$lcm" >"$2" 2>&1
+    --cpu "$cpu" --missing-limit 50 --ignore-busload -q --lcm "$lcm" >"$2" 2>&1
   # /usr/bin/time ignores SIGINT: signal the plant itself (time's child, then chrt's exec)
   local child
   child=$(pgrep -P "$pp" 2>/dev/null | head -1)

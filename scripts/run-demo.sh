@@ -51,7 +51,9 @@ trap stop EXIT
 trap 'kill -INT "${rt_pid:-0}" 2>/dev/null || true' INT TERM
 
 echo "== irb140 demo: $controller, plant profile $profile, $([[ $realtime -eq 1 ]] && echo "real time" || echo lockstep)"
-"${chrt_plant[@]}" "$build/plant_ode/irb140-plant" "${plant_args[@]}" &
+# the plant in its own session: a Ctrl-C reaches the executive, which disables the drives
+# first; the plant is stopped after it
+setsid "${chrt_plant[@]}" "$build/plant_ode/irb140-plant" "${plant_args[@]}" &
 plant_pid=$!
 sleep 0.3
 "$build/rt/irb140-rt" "${rt_args[@]}" &

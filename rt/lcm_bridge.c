@@ -119,8 +119,8 @@ int bridge_validate_command(const irb140_msg_command_t *msg, const irb140_model 
     int bad;
     switch (msg->controller) {
     case IRB140_CTRL_CTC:
-        if ((bad = finite_in(msg->omega, n, 0.0, 2000.0, 1))) {
-            snprintf(reason, (size_t)reason_size, "omega[%d] = %g is not in (0, 2000] rad/s", bad - 1,
+        if ((bad = finite_in(msg->omega, n, 1e-3, 2000.0, 0))) {
+            snprintf(reason, (size_t)reason_size, "omega[%d] = %g is not in [0.001, 2000] rad/s", bad - 1,
                      msg->omega[bad - 1]);
             return -1;
         }
@@ -131,8 +131,8 @@ int bridge_validate_command(const irb140_msg_command_t *msg, const irb140_model 
         break;
     case IRB140_CTRL_PID:
     case IRB140_CTRL_PDG:
-        if ((bad = finite_in(msg->kp, n, 0.0, 1e7, 1))) {
-            snprintf(reason, (size_t)reason_size, "kp[%d] = %g is not in (0, 1e7]", bad - 1, msg->kp[bad - 1]);
+        if ((bad = finite_in(msg->kp, n, 1e-6, 1e7, 0))) {
+            snprintf(reason, (size_t)reason_size, "kp[%d] = %g is not in [1e-6, 1e7]", bad - 1, msg->kp[bad - 1]);
             return -1;
         }
         if ((bad = finite_in(msg->kd, n, 0.0, 1e6, 0))) {
@@ -157,12 +157,33 @@ int bridge_validate_command(const irb140_msg_command_t *msg, const irb140_model 
                 cfg.n[i] = msg->n[i];
                 cfg.kaw[i] = (cfg.ki[i] > 0 && cfg.kd[i] > 0) ? sqrt(cfg.ki[i] / cfg.kd[i])
                                                               : cfg.ki[i] / cfg.kp[i];
+                if (!isfinite(cfg.kaw[i])) {
+                    snprintf(reason, (size_t)reason_size,
+                             "joint %d: ki %g with kd %g gives no finite anti-windup gain", i + 1, cfg.ki[i], cfg.kd[i]);
+                    return -1;
+                }
             }
         }
         break;
     }
     out->cfg = cfg;
     return 0;
+}
+
+/*
+ * Check the variable-length part before LCM's generated decoder sees it: that decoder
+ * allocates the `program` string's length before checking it against the buffer (a
+ * negative length copies through NULL, a huge one is allocated and leaked). command_t's
+ * layout: 8-byte hash, utime, seq, kind, then the string (int32 length with its NUL,
+ * bytes), then controller and five 6-double arrays.
+ */
+static int command_bytes_sane(const unsigned char *d, unsigned n)
+{
+    enum { HEAD = 8 + 8 + 4 + 1, TAIL = 1 + 5 * 6 * 8 };
+    if (n < HEAD + 4 + 1 + TAIL || n > 4096) return 0;
+    const int32_t len = (int32_t)((uint32_t)d[HEAD] << 24 | (uint32_t)d[HEAD + 1] << 16 |
+                                  (uint32_t)d[HEAD + 2] << 8 | (uint32_t)d[HEAD + 3]);
+    return len >= 1 && (unsigned)len <= n - (HEAD + 4) - TAIL;
 }
 
 static int take_token(lcm_bridge *b)
@@ -181,14 +202,18 @@ static void on_command(const lcm_recv_buf_t *rbuf, const char *channel, void *us
     (void)channel;
     lcm_bridge *b = user;
     irb140_msg_command_t msg;
+    memset(&msg, 0, sizeof msg);
     char reason[200];
     if (!take_token(b)) {
         b->rejected_early++;
         publish_reply(b, -1, 0, 0, "rate limit: too many commands");
         return;
     }
-    int used = irb140_msg_command_t_decode(rbuf->data, 0, (int)rbuf->data_size, &msg);
+    int used = command_bytes_sane(rbuf->data, rbuf->data_size)
+                   ? irb140_msg_command_t_decode(rbuf->data, 0, (int)rbuf->data_size, &msg)
+                   : -1;
     if (used < 0) {
+        irb140_msg_command_t_decode_cleanup(&msg); /* a decode that failed after the string */
         snprintf(reason, sizeof reason,
                  "malformed command: %u bytes do not decode as irb140_msg.command_t (wrong type hash or truncated)",
                  rbuf->data_size);

@@ -16,7 +16,7 @@ struct irb140_can_bus {
     irb140_can_backend backend;
     int fd;
     irb140_can_options opt;
-    char spec[64];
+    char spec[160];
     irb140_can_stats stats;
     /* user-space bus */
     struct sockaddr_in group;
@@ -24,6 +24,17 @@ struct irb140_can_bus {
     uint32_t err_mask;
     int nfilters;
     irb140_can_filter filters[IRB140_CAN_MAX_FILTERS];
+    /* user-space bus: fault injection on receive (spec "udp://G:P?drop=..&dup=..&delay=..") */
+    struct {
+        int on;
+        double drop, dup, delay;    /* probabilities per received frame */
+        long delay_us;              /* how long a delayed frame is held (at least) */
+        uint64_t rng;               /* xorshift64*, from seed */
+        int head, count;            /* FIFO of frames held back (delayed, duplicated) */
+        irb140_can_frame held[16];
+        int64_t due_ns[16];         /* CLOCK_MONOTONIC release time of each */
+        uint64_t dropped, duplicated, delayed;
+    } inject;
     /* receive buffers, one set per batch slot: no allocation per frame */
     struct mmsghdr msgs[IRB140_CAN_MAX_BATCH];
     struct iovec iov[IRB140_CAN_MAX_BATCH];

@@ -36,8 +36,8 @@ pids+=($rt_pid)
 sleep 1
 
 expect_rejected "activate first" start
-expect_rejected "not in (0, 2000]" omega nan
-expect_rejected "not in (0, 2000]" omega -5
+expect_rejected "not in [0.001, 2000]" omega nan
+expect_rejected "not in [0.001, 2000]" omega -5
 expect_rejected "malformed command" --raw 0102030405
 expect_ok --wait-state ACTIVE activate
 expect_rejected "already active" activate

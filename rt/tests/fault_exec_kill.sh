@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The executive killed (SIGKILL) mid-trajectory, real time: every drive faults on its SYNC
+# watchdog (EMCY 0x8130 from all six, within the watchdog's periods of the last SYNC) and
+# brakes; in the plant's ground truth the brakes stay engaged and the joints stay put.
+# Usage: fault_exec_kill.sh BUILD SOURCE BUS_PORT LCM_PORT
+FAULT_RETRY_ON_STALL=1 . "$(dirname "$0")/fault_lib.sh" "$@"
+watchdog=50   # periods of 1 ms (the plant's default is 10; a shared machine's pauses need more)
+start_listener 60
+start_plant plant --watchdog $watchdog --truth "$work/truth.txt"
+start_rt "$bus" --start --priority 80 --missing-limit 20
+wait_status "ACTIVE running" 20 >/dev/null || fail "the program did not start"
+sleep 1
+kill -KILL "$rt_pid"; wait "$rt_pid" 2>/dev/null
+echo "executive killed while running"
+sleep 1.5
+stop_listener; listen=$(cat "$work/listen.out")
+kill -TERM "$plant_pid"; wait "$plant_pid"; prc=$?
+[[ $prc -eq 0 ]] || fail "plant exit status $prc"
+echo "$listen"
+for n in 1 2 3 4 5 6; do
+  line=$(grep "^node $n " <<<"$listen")
+  [[ "$line" == *"emcy 0x8130"* ]] || fail "drive $n sent no SYNC-lost EMCY: $line"
+  ms=$(sed -n 's/.*after_last_sync_ms \([0-9.]*\).*/\1/p' <<<"$line")
+  is "$ms" "<=" $((watchdog + 25)) || fail "drive $n faulted $ms ms after the last SYNC (watchdog $watchdog ms)"
+done
+# ground truth: after the last period with the brakes released every brake stays engaged; the
+# arm, moving when the brakes closed, stops within 0.2 s (the brakes' 3·tau_max) and then
+# does not move at all
+awk '!/^#/ && NF == 38 { n++; t[n] = $1; b[n] = $NF; for (i = 2; i <= 7; i++) q[n, i] = $i; if ($NF == 0) last = n }
+  END {
+    if (!last || last == n) { print "no release/brake sequence in the truth file"; exit 1 }
+    bad = 0; stop = 0; creep = 0; s = last + 200
+    for (k = last + 1; k <= n; k++) {
+      if (b[k] != 63) bad++
+      for (i = 2; i <= 7; i++) {
+        d = q[k, i] - q[last + 1, i]; if (d < 0) d = -d; if (k <= s && d > stop) stop = d
+        if (k > s) { d = q[k, i] - q[s, i]; if (d < 0) d = -d; if (d > creep) creep = d }
+      }
+    }
+    printf "truth: brakes engaged at t = %.3f s, then %d periods: brakes released in %d; stopping distance %.3g rad, then max |dq| %.3g rad over %.1f s\n", t[last + 1], n - last, bad, stop, creep, (n - s) / 1000
+    exit !(bad == 0 && stop < 0.05 && creep < 1e-5 && n - s > 500)
+  }' "$work/truth.txt" || fail "the joints moved or a brake opened after the watchdog"
+echo "PASS: all six drives faulted on the SYNC watchdog and braked; the joints stayed put"

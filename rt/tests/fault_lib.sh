@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# Shared by the fault-injection scripts (rt/tests/faults.cmake): private bus and LCM ports,
+# process bookkeeping with cleanup on every exit, and small assertions.
+# Usage (sourced): . fault_lib.sh BUILD SOURCE BUS_PORT LCM_PORT
+set -u
+# A real-time run on a shared machine can be stopped by the machine itself (the loop's skipped
+# cycles say for how long): scripts that set FAULT_RETRY_ON_STALL get one retry, only then.
+if [[ -n "${FAULT_RETRY_ON_STALL:-}" && -z "${FAULT_CHILD:-}" ]]; then
+  out=$(FAULT_CHILD=1 "$0" "$@" 2>&1); rc=$?
+  echo "$out"
+  stalled=$(sed -n 's/.*cycles skipped \([0-9]*\).*/\1/p' <<<"$out" | sort -n | tail -1)
+  if [[ $rc -ne 0 && $rc -ne 77 && -n "$stalled" && "$stalled" -ge 10 ]]; then
+    echo "NOTE: the machine stalled the loop for $stalled cycles: one retry"
+    FAULT_CHILD=1 "$0" "$@"
+    exit $?
+  fi
+  exit $rc
+fi
+build=$1 source=$2
+bus="udp://239.255.40.1:$3"
+lcm="udpm://239.255.76.67:$4?ttl=0"
+work=$(mktemp -d)
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
+  rm -rf "$work"
+}
+trap cleanup EXIT
+tests_bin="$build/rt/tests"
+fail() {
+  echo "FAIL: $*"
+  for f in "$work"/*.log; do [[ -f "$f" ]] && { echo "--- $(basename "$f"):"; tail -40 "$f"; }; done
+  exit 1
+}
+skip() { echo "SKIP: $*"; exit 77; }
+cmd() { "$build/rt/irb140-cmd" --lcm "$lcm" --timeout 3 "$@"; }
+# real-time runs: the plant SCHED_FIFO 70 when allowed (below the loop's 80)
+chrt_plant=()
+chrt -f 70 true 2>/dev/null && chrt_plant=(chrt -f 70)
+
+# start_plant NAME ARGS... : the plant on the private bus, pid in $plant_pid
+start_plant() {
+  local name=$1; shift
+  "${chrt_plant[@]}" "$build/plant_ode/irb140-plant" --bus "$bus" -m "$source/models/irb140.yaml" \
+    -d "$source/models/irb140-drives.yaml" "$@" >"$work/$name.log" 2>&1 &
+  plant_pid=$!
+  pids+=("$plant_pid")
+  sleep 0.3
+}
+# start_rt BUS ARGS... : the executive (bus spec given: it may carry fault injection), pid in $rt_pid
+start_rt() {
+  local b=$1; shift
+  "$build/rt/irb140-rt" --bus "$b" --lcm "$lcm" --log "$work/run.lcm" -q "$@" >"$work/rt.log" 2>&1 &
+  rt_pid=$!
+  pids+=("$rt_pid")
+}
+# start_listener SECONDS : CAN listener (control words, EMCY), output in $work/listen.out
+start_listener() {
+  "$tests_bin/fault_inject" "$bus" listen "$1" >"$work/listen.out" 2>&1 &
+  listen_pid=$!
+  pids+=("$listen_pid")
+  for _ in $(seq 50); do grep -q listening "$work/listen.out" 2>/dev/null && break; sleep 0.05; done
+}
+# (not in a command substitution: wait must run in this shell)
+stop_listener() { kill -TERM "$listen_pid" 2>/dev/null; wait "$listen_pid" 2>/dev/null; }
+# wait_status PATTERN SECONDS : poll irb140-cmd status until it matches
+wait_status() {
+  local want=$1 t=$2 s=""
+  local end=$((SECONDS + t))
+  while ((SECONDS < end)); do
+    s=$(cmd status 2>/dev/null) && [[ "$s" == *"$want"* ]] && { echo "$s"; return 0; }
+    sleep 0.1
+  done
+  echo "$s"
+  return 1
+}
+# wait_exit PID SECONDS : wait for a process to end; its status in $exit_rc
+wait_exit() {
+  local p=$1 t=$2
+  for _ in $(seq $((t * 10))); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+  kill -0 "$p" 2>/dev/null && return 1
+  wait "$p"; exit_rc=$?
+  return 0
+}
+# logval KEY : a value from check_log's output in $work/check.out
+logval() { sed -n "s/^$1 //p" "$work/check.out" | head -1; }
+run_check_log() { "$tests_bin/check_log" "$work/run.lcm" >"$work/check.out" 2>&1; local rc=$?; cat "$work/check.out"; return $rc; }
+# awk comparison: check "A <= B" etc.
+is() { awk -v a="$1" -v b="$3" -v op="$2" 'BEGIN { if (op=="<=") exit !(a<=b); if (op==">=") exit !(a>=b); if (op=="<") exit !(a<b); if (op==">") exit !(a>b); if (op=="==") exit !(a==b); exit 1 }'; }

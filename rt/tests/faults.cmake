@@ -1,0 +1,46 @@
+# Fault-injection runs (docs/reliability.md): the plant and the executive as separate
+# processes, faults injected into the processes, the bus and the command channel, each run
+# asserting from the executive's exit status, output and LCM log (check_log).
+# Ports: user-space bus 47500-47599, LCM 8000-8099 (tests/CMakeLists.txt lists the others).
+if(NOT IRB140_BUILD_TESTS)
+  return()
+endif()
+
+set(_faults ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+
+add_executable(check_log ${_faults}/check_log.c)
+target_link_libraries(check_log PRIVATE irb140_lcm m)
+add_executable(fault_inject ${_faults}/fault_inject.c)
+target_link_libraries(fault_inject PRIVATE irb140)
+add_executable(fault_lcm ${_faults}/fault_lcm.c)
+target_link_libraries(fault_lcm PRIVATE irb140_lcm m)
+set_target_properties(check_log fault_inject fault_lcm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/rt/tests)
+
+set(_args ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+
+# Lockstep: deterministic, may run in parallel with other tests.
+add_test(NAME fault_plant_kill COMMAND ${_faults}/fault_plant_kill.sh ${_args} 47501 8001)
+add_test(NAME fault_signals_lockstep COMMAND ${_faults}/fault_signals.sh ${_args} 47502 8002 lockstep)
+set_tests_properties(fault_plant_kill fault_signals_lockstep PROPERTIES TIMEOUT 240 PASS_REGULAR_EXPRESSION "PASS")
+
+# Real time: run alone, the plant at SCHED_FIFO 70 and the loop at 80.
+set(_rt_tests "")
+macro(fault_rt name)
+  add_test(NAME ${name} COMMAND ${ARGN})
+  list(APPEND _rt_tests ${name})
+endmacro()
+fault_rt(fault_exec_kill ${_faults}/fault_exec_kill.sh ${_args} 47510 8010)
+fault_rt(fault_signals ${_faults}/fault_signals.sh ${_args} 47511 8011 realtime)
+# bus faults: loss, delays, duplicates (udp://G:P?... on the executive's receive side),
+# hostile frames from a third node, error frames and bus-off
+set(_port 47520)
+set(_lcm 8020)
+foreach(scenario loss1 loss10 loss10_tolerant delay dup unknown baddlc badvalue errpassive busoff)
+  fault_rt(fault_bus_${scenario} ${_faults}/fault_bus.sh ${_args} ${_port} ${_lcm} ${scenario})
+  math(EXPR _port "${_port}+1")
+  math(EXPR _lcm "${_lcm}+1")
+endforeach()
+fault_rt(fault_cpu_stress ${_faults}/fault_stress.sh ${_args} 47540 8040)
+fault_rt(fault_lcm_commands ${_faults}/fault_lcm_commands.sh ${_args} 47541 8041)
+set_tests_properties(${_rt_tests} PROPERTIES RUN_SERIAL TRUE TIMEOUT 240 PASS_REGULAR_EXPRESSION "PASS"
+  SKIP_RETURN_CODE 77)

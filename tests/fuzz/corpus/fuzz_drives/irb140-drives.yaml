@@ -1,0 +1,42 @@
+# Drive profiles of the ABB IRB 140 plant (format: docs/plant.md, "Drive file").
+# Units: gear_ratio motor rad per joint rad; torque_constant N*m/A at the motor;
+# rotor_inertia kg*m^2 at the motor (reflected: gear_ratio^2 * rotor_inertia at the joint);
+# viscous N*m*s/rad and coulomb N*m at the joint; coulomb_velocity rad/s (tanh smoothing);
+# current_limit A (0 = none); current_time_constant s (0 = instantaneous);
+# encoder_counts per motor revolution; current_lsb A (0 = none); current_noise A rms.
+# ABB publishes none of these: the realistic values are chosen for an IRB 140-class arm and
+# argued in docs/plant.md (PUMA 560 consensus parameters, servo-motor catalogue ranges).
+format: irb140-drives/1
+profiles:
+  ideal:
+    description: the thesis model - no friction, no rotor inertia, torque = command
+    # wrist torque constants 0.01 N*m/A: the protocol's 0.1 mA step is then 1 uN*m, fine enough
+    # for the wrist's tiny inertias; axes 1-3 keep 1 N*m/A (up to 150 A = 150 N*m)
+    joints:
+      - {gear_ratio: 1, torque_constant: 1, encoder_counts: 16777216}
+      - {gear_ratio: 1, torque_constant: 1, encoder_counts: 16777216}
+      - {gear_ratio: 1, torque_constant: 1, encoder_counts: 16777216}
+      - {gear_ratio: 1, torque_constant: 0.01, encoder_counts: 16777216}
+      - {gear_ratio: 1, torque_constant: 0.01, encoder_counts: 16777216}
+      - {gear_ratio: 1, torque_constant: 0.01, encoder_counts: 16777216}
+  realistic:
+    description: plausible IRB 140-class drives (see docs/plant.md for sources and reasoning)
+    joints:
+      - {gear_ratio: 118, torque_constant: 0.43, rotor_inertia: 1.2e-4, viscous: 6.0, coulomb: 9.0,
+         coulomb_velocity: 0.005, current_limit: 5.5, current_time_constant: 2.0e-4,
+         encoder_counts: 131072, current_lsb: 0.005, current_noise: 0.010}
+      - {gear_ratio: 118, torque_constant: 0.43, rotor_inertia: 1.2e-4, viscous: 6.0, coulomb: 10.0,
+         coulomb_velocity: 0.005, current_limit: 5.5, current_time_constant: 2.0e-4,
+         encoder_counts: 131072, current_lsb: 0.005, current_noise: 0.010}
+      - {gear_ratio: 110, torque_constant: 0.32, rotor_inertia: 6.0e-5, viscous: 3.5, coulomb: 6.0,
+         coulomb_velocity: 0.005, current_limit: 7.0, current_time_constant: 2.0e-4,
+         encoder_counts: 131072, current_lsb: 0.005, current_noise: 0.010}
+      - {gear_ratio: 80, torque_constant: 0.12, rotor_inertia: 1.2e-5, viscous: 0.40, coulomb: 0.50,
+         coulomb_velocity: 0.005, current_limit: 1.5, current_time_constant: 1.5e-4,
+         encoder_counts: 131072, current_lsb: 0.001, current_noise: 0.003}
+      - {gear_ratio: 81, torque_constant: 0.12, rotor_inertia: 1.2e-5, viscous: 0.40, coulomb: 0.50,
+         coulomb_velocity: 0.005, current_limit: 1.5, current_time_constant: 1.5e-4,
+         encoder_counts: 131072, current_lsb: 0.001, current_noise: 0.003}
+      - {gear_ratio: 50, torque_constant: 0.12, rotor_inertia: 8.0e-6, viscous: 0.15, coulomb: 0.25,
+         coulomb_velocity: 0.005, current_limit: 1.0, current_time_constant: 1.5e-4,
+         encoder_counts: 131072, current_lsb: 0.001, current_noise: 0.003}

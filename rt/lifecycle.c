@@ -44,7 +44,15 @@ int lifecycle_apply(lifecycle *lc, lifecycle_event ev, const char *reason, const
     }
     const int next = transition[lc->state][ev];
     if (next == ILLEGAL) {
-        if (why) *why = why_illegal[lc->state];
+        if (why) {
+            /* the event's own reason where the state's would mislead */
+            if (ev == LC_EV_RESET)
+                *why = "reset leaves only FAULT or QUICK_STOP";
+            else if (ev == LC_EV_DEACTIVATE)
+                *why = "not active";
+            else
+                *why = why_illegal[lc->state];
+        }
         return -1;
     }
     if (ev == LC_EV_FAULT && lc->state == LC_FAULT) return 0; /* keep the first reason */

@@ -59,10 +59,12 @@ void summary_print_loop(FILE *out, const executive *ex, const loop_window *t)
     row(out, "I/O (SYNC -> 6 feedback)", &t->io_wait);
     row(out, "compute (update)", &t->compute);
     fprintf(out, "overruns %lld (cycles skipped %lld), feedback frames lost %llu, late %llu, bad %llu, "
-                 "commands accepted %lld rejected %lld\n",
+                 "unknown id %llu, error frames %llu, send errors %llu, commands accepted %lld rejected %lld\n",
             (long long)t->overruns, (long long)t->skipped, (unsigned long long)ex->bus->count.frames_lost,
             (unsigned long long)ex->bus->count.frames_late, (unsigned long long)ex->bus->count.frames_bad,
-            (long long)ex->commands_accepted, (long long)ex->commands_rejected);
+            (unsigned long long)ex->bus->count.frames_unknown, (unsigned long long)ex->bus->count.error_frames,
+            (unsigned long long)ex->bus->count.send_errors, (long long)ex->commands_accepted,
+            (long long)ex->commands_rejected);
     fprintf(out, "final state %s%s%s\n", lifecycle_state_name(ex->lc.state), ex->lc.reason[0] ? ": " : "",
             ex->lc.reason);
 }

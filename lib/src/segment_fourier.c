@@ -88,22 +88,5 @@ int irb140_internal_fourier_eval(const irb140_segment *seg, const irb140_model *
     out->s[0] = tau / seg->T;
     out->s[1] = 1.0 / seg->T;
     out->s[2] = 0.0;
-    int rc = irb140_pose_derivatives(m, d, out->q, out->qd, out->qdd, quat_prev, out->pose,
-                                     out->pose_d, out->pose_dd);
-    if (rc) return rc;
-    double J[6 * IRB140_MAX_DOF], jdqd[6];
-    rc = irb140_jacobian(m, d, out->q, J);
-    if (rc) return rc;
-    rc = irb140_jacobian_dot_qd(m, d, out->q, out->qd, jdqd);
-    if (rc) return rc;
-    for (int r = 0; r < 6; ++r) {
-        double v = 0.0, a = jdqd[r];
-        for (int c = 0; c < n; ++c) {
-            v += J[r * n + c] * out->qd[c];
-            a += J[r * n + c] * out->qdd[c];
-        }
-        out->twist[r] = v;
-        out->accel[r] = a;
-    }
-    return IRB140_OK;
+    return irb140_internal_joint_tcp_motion(m, d, quat_prev, out);
 }

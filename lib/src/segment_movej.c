@@ -5,16 +5,10 @@
  */
 #include "trajectory_internal.h"
 
-int irb140_internal_movej_eval(const irb140_segment *seg, const irb140_model *m, irb140_data *d,
-                               const double s[3], const double quat_prev[4], irb140_traj_sample *out)
+int irb140_internal_joint_tcp_motion(const irb140_model *m, irb140_data *d,
+                                     const double quat_prev[4], irb140_traj_sample *out)
 {
     const int n = m->dof;
-    for (int i = 0; i < n; ++i) {
-        const double dq = seg->q1[i] - seg->q0[i];
-        out->q[i] = seg->q0[i] + s[0] * dq;
-        out->qd[i] = s[1] * dq;
-        out->qdd[i] = s[2] * dq;
-    }
     int rc = irb140_pose_derivatives(m, d, out->q, out->qd, out->qdd, quat_prev, out->pose,
                                      out->pose_d, out->pose_dd);
     if (rc) return rc;
@@ -33,4 +27,16 @@ int irb140_internal_movej_eval(const irb140_segment *seg, const irb140_model *m,
         out->accel[r] = a;
     }
     return IRB140_OK;
+}
+
+int irb140_internal_movej_eval(const irb140_segment *seg, const irb140_model *m, irb140_data *d,
+                               const double s[3], const double quat_prev[4], irb140_traj_sample *out)
+{
+    for (int i = 0; i < m->dof; ++i) {
+        const double dq = seg->q1[i] - seg->q0[i];
+        out->q[i] = seg->q0[i] + s[0] * dq;
+        out->qd[i] = s[1] * dq;
+        out->qdd[i] = s[2] * dq;
+    }
+    return irb140_internal_joint_tcp_motion(m, d, quat_prev, out);
 }

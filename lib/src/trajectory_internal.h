@@ -34,6 +34,11 @@ int irb140_internal_arc_centre_setup(irb140_segment *seg, const double p0[3],
 void irb140_internal_arc_eval(const irb140_segment *seg, const double s[3], double p[3],
                               double pd[3], double pdd[3]);
 
+/* segment_movej.c: the TCP pose, twist (J q̇) and acceleration (J q̈ + J̇ q̇) of a sample whose
+ * q, q̇ and q̈ are set, pose derivatives by irb140_pose_derivatives(); used by MoveJ and
+ * Fourier segments. */
+int irb140_internal_joint_tcp_motion(const irb140_model *model, irb140_data *data,
+                                     const double quat_prev[4], irb140_traj_sample *out);
 /* segment_movej.c: the Cartesian motion of a joint-interpolated segment from FK. */
 int irb140_internal_movej_eval(const irb140_segment *seg, const irb140_model *model,
                                irb140_data *data, const double s[3], const double quat_prev[4],

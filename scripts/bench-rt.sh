@@ -94,8 +94,9 @@ run_cyclictest() { # rate out_hist
 run_executive() { # rate out_file rss_file_plant rss_file_rt
   next_port
   local bus="udp://239.255.40.1:$port" lcm="udpm://239.255.76.67:$((7700 + port % 200))?ttl=0"
+  # SYNC watchdog: 10 ms whatever the rate (a fixed number of periods would be 2.5 ms at 4 kHz)
   /usr/bin/time -v -o "$3" chrt -f $((prio - 10)) "$plant" --bus "$bus" -m "$model" -d "$drives" --rate "$1" \
-    --duration $((dur + 5)) >"$2.plant" 2>&1 &
+    --watchdog $(( $1 / 100 > 10 ? $1 / 100 : 10 )) --duration $((dur + 5)) >"$2.plant" 2>&1 &
   local pp=$!
   pids+=("$pp")
   sleep 0.5
@@ -191,24 +192,28 @@ fi
 echo
 
 # ---- plant real-time factor in lockstep -------------------------------------------------------
-echo "## ODE plant real-time factor in lockstep (no bus; \`irb140-plant --bench 20 --profile P --rate 1000 --inner-step 1e-4\`)"
+echo "## ODE plant real-time factor in lockstep (no bus; \`irb140-plant --bench 20 --profile P --rate 1000 [INTEGRATOR]\`)"
 echo
 if have "$plant"; then
-  echo "| profile | real-time factor, median (min–max) of $repeats | target |"
-  echo "|---|---|---|"
-  for prof in ideal realistic; do
+  echo "| profile | integrator | real-time factor, median (min–max) of $repeats | target |"
+  echo "|---|---|---|---|"
+  for run in "ideal default" "realistic default" "ideal euler" "realistic euler"; do
+    read -r prof integ <<<"$run"
+    integ_args=()
+    [[ $integ = euler ]] && integ_args=(--integrator euler --inner-step 1e-4)
     vals=()
     for ((k = 0; k < repeats; ++k)); do
-      out=$("$plant" --bench 20 --profile "$prof" --rate 1000 --inner-step 1e-4 --q0 0,-10,20,0,30,0 \
+      out=$("$plant" --bench 20 --profile "$prof" --rate 1000 "${integ_args[@]}" --q0 0,-10,20,0,30,0 \
               -m "$model" -d "$drives" 2>&1)
       v=$(grep -io 'real-time factor[^0-9]*[0-9.]*' <<<"$out" | grep -o '[0-9.]*$' | head -1)
       [[ -n "$v" ]] && vals+=("$v")
     done
     if [[ ${#vals[@]} -gt 0 ]]; then
       med=$(printf '%s\n' "${vals[@]}" | median); read -r mn mx < <(printf '%s\n' "${vals[@]}" | minmax)
-      echo "| $prof | $med ($mn–$mx) | $([[ $prof = ideal ]] && echo '≥ 50' || echo '') |"
+      label=$([[ $integ = euler ]] && echo "ODE Euler, 0.1 ms" || echo "default (Richardson)")
+      echo "| $prof | $label | $med ($mn–$mx) | $([[ $prof = ideal ]] && echo '≥ 50' || echo '') |"
     else
-      echo "| $prof | (no real-time factor in the output: $(head -c 120 <<<"$out" | tr '\n' ' ')) | |"
+      echo "| $prof | $integ | (no real-time factor in the output: $(head -c 120 <<<"$out" | tr '\n' ' ')) | |"
     fi
   done
 else

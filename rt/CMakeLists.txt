@@ -11,6 +11,14 @@ add_executable(irb140-rt main.c)
 target_link_libraries(irb140-rt PRIVATE irb140_rt_lcm)
 set_target_properties(irb140-rt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/rt)
 
+# The same executive with an allocation counter on the loop thread (not under ASan, which
+# owns the allocator): the test below asserts the loop allocates nothing after start.
+if(NOT IRB140_SANITIZE)
+  add_executable(irb140-rt-alloccheck main.c alloc_count.c)
+  target_link_libraries(irb140-rt-alloccheck PRIVATE irb140_rt_lcm)
+  set_target_properties(irb140-rt-alloccheck PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/rt)
+endif()
+
 add_executable(switch_check tests/switch_check.c)
 target_link_libraries(switch_check PRIVATE irb140_lcm m)
 
@@ -41,6 +49,15 @@ if(IRB140_BUILD_TESTS)
     COMMAND irb140-rt --bus udp://239.255.40.1:47481 --rate 4000 --duration 0.1 --priority 0 -q)
   set_tests_properties(rt_refuses_rate_over_busload_message PROPERTIES
     PASS_REGULAR_EXPRESSION "error: --rate 4000 Hz does not fit CAN FD 1/5 Mbit/s.*at most 10[0-9][0-9] Hz")
+  if(NOT IRB140_SANITIZE)
+    # The whole thesis trajectory (commands, program, limits, telemetry) without one allocator
+    # call on the loop thread after its start.
+    add_test(NAME rt_loop_allocation_free
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/alloc_run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 47406 7906)
+    set_tests_properties(rt_loop_allocation_free PROPERTIES TIMEOUT 120
+      PASS_REGULAR_EXPRESSION "loop thread allocator calls after start: 0\n"
+      FAIL_REGULAR_EXPRESSION "loop thread allocator calls after start: [1-9]")
+  endif()
   # Bad options are refused with the option named.
   add_test(NAME rt_bad_option COMMAND irb140-rt --omega nan)
   set_tests_properties(rt_bad_option PROPERTIES PASS_REGULAR_EXPRESSION "--omega: 'nan' is not a number")

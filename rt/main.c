@@ -239,6 +239,10 @@ typedef struct loop_thread {
     volatile int done;
 } loop_thread;
 
+/* Provided by rt/alloc_count.c in irb140-rt-alloccheck only. */
+void rt_alloc_count_arm(void) __attribute__((weak));
+long rt_alloc_count_get(void) __attribute__((weak));
+
 static void *loop_main(void *arg)
 {
     loop_thread *t = arg;
@@ -246,6 +250,7 @@ static void *loop_main(void *arg)
     rt_setup_result res;
     rt_setup_apply(&req, &res);
     rt_setup_report(&req, &res, stderr);
+    if (rt_alloc_count_arm) rt_alloc_count_arm(); /* from here on the loop must not allocate */
     t->rc = rt_loop_run(t->loop);
     __atomic_store_n(&t->done, 1, __ATOMIC_RELEASE);
     return NULL;
@@ -356,6 +361,7 @@ int main(int argc, char **argv)
     bridge_destroy(bridge);
     summary_print_moves(stdout, &ex);
     summary_print_loop(stdout, &ex, &loop.total);
+    if (rt_alloc_count_get) printf("loop thread allocator calls after start: %ld\n", rt_alloc_count_get());
     drive_bus_close(&bus);
     if (lt.rc) {
         fprintf(stderr, "irb140-rt: bus failure: %s\n", irb140_strerror(lt.rc));

@@ -44,3 +44,4 @@ fault_rt(fault_cpu_stress ${_faults}/fault_stress.sh ${_args} 47540 8040)
 fault_rt(fault_lcm_commands ${_faults}/fault_lcm_commands.sh ${_args} 47541 8041)
 set_tests_properties(${_rt_tests} PROPERTIES RUN_SERIAL TRUE TIMEOUT 240 PASS_REGULAR_EXPRESSION "PASS"
   SKIP_RETURN_CODE 77)
+include(${PROJECT_SOURCE_DIR}/tests/vm/vm.cmake)

@@ -17,8 +17,8 @@ command -v clang >/dev/null || { echo "fuzz: clang is not installed (scripts/dep
 san="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1"
 cmake -S "$src" -B "$out" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_C_FLAGS="$san -fsanitize=fuzzer-no-link" -DCMAKE_CXX_FLAGS="$san -fsanitize=fuzzer-no-link" \
-  -DIRB140_BUILD_TESTS=OFF -DIRB140_BUILD_BENCH=OFF >"$out.configure.log" 2>&1 || { cat "$out.configure.log"; exit 1; }
-cmake --build "$out" --target irb140 irb140_rt_lcm >"$out.build.log" 2>&1 || { tail -40 "$out.build.log"; exit 1; }
+  -DIRB140_BUILD_TESTS=OFF -DIRB140_BUILD_BENCH=OFF >"$out/configure.log" 2>&1 || { cat "$out/configure.log"; exit 1; }
+cmake --build "$out" --target irb140 irb140_rt_lcm >"$out/build.log" 2>&1 || { tail -40 "$out/build.log"; exit 1; }
 inc=(-I"$src/lib/include" -I"$src/rt" -I"$out/lcm_types/c")
 libs=("$out/rt/libirb140_rt_lcm.a" "$out/rt/libirb140_rt_core.a" "$out/lcm_types/libirb140_lcm.a" "$out/lib/libirb140.a")
 syslibs=($(pkg-config --libs lcm yaml-0.1) -lm -lpthread)

@@ -58,6 +58,10 @@ if(IRB140_BUILD_TESTS)
       PASS_REGULAR_EXPRESSION "loop thread allocator calls after start: 0\n"
       FAIL_REGULAR_EXPRESSION "loop thread allocator calls after start: [1-9]")
   endif()
+  # Root is needed for the real-time setup only: --user leaves it before the first cycle.
+  add_test(NAME rt_drops_root
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/drop_root.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 47407 7907)
+  set_tests_properties(rt_drops_root PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "PASS")
   # Bad options are refused with the option named.
   add_test(NAME rt_bad_option COMMAND irb140-rt --omega nan)
   set_tests_properties(rt_bad_option PROPERTIES PASS_REGULAR_EXPRESSION "--omega: 'nan' is not a number")

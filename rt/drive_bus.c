@@ -1,4 +1,5 @@
 #define _GNU_SOURCE
+#include <errno.h>
 #include <math.h>
 #include <string.h>
 #include <time.h>
@@ -134,7 +135,8 @@ int drive_bus_exchange(drive_bus *db, int64_t deadline_ns, int64_t *io_ns)
         long timeout_us = (long)((deadline_ns - now + 999) / 1000);
         int got = irb140_can_receive_batch(db->bus, frames, IRB140_CAN_MAX_BATCH, timeout_us);
         if (got == IRB140_E_TIMEOUT || got == IRB140_E_AGAIN) break;
-        if (got < 0) break; /* EINTR or a socket error: the missing drives are counted below */
+        if (got == IRB140_E_SYSTEM && errno == EINTR) continue; /* a signal: the deadline still bounds the wait */
+        if (got < 0) break; /* a socket error: the missing drives are counted below */
         for (int k = 0; k < got; ++k) handle_frame(db, &frames[k]);
         last = drive_bus_now_ns();
     }

@@ -51,6 +51,7 @@ static const char usage_text[] =
     "      --stats-hz HZ       rate of IRB140_LOOP_STATS windows (default 10)\n"
     "      --bitrate N/D       CAN FD nominal/data bit rates in Mbit/s for the bus-load check (default 1/5)\n"
     "      --ignore-busload    user-space bus only: run a rate the configured bit rates could not carry\n"
+    "      --user NAME         started as root: drop to NAME once the loop's real-time setup is done\n"
     "  -q, --quiet             no per-second lines\n"
     "  -h, --help\n"
     "\n"
@@ -67,7 +68,7 @@ static void on_signal(int sig)
 }
 
 typedef struct options {
-    const char *bus, *model, *drives, *profile, *program, *lcm, *log;
+    const char *bus, *model, *drives, *profile, *program, *lcm, *log, *user;
     int controller, waits, priority, cpu, lockstep, activate, start, exit_when_done, telemetry_every, quiet;
     int missing_limit, ignore_busload;
     double nominal_bitrate, data_bitrate;
@@ -89,7 +90,8 @@ static int parse_double(const char *opt, const char *text, double lo, double hi,
 
 static int parse_options(int argc, char **argv, options *o)
 {
-    enum { O_WAITS = 256, O_PRIO, O_CPU, O_ACT, O_START, O_EXIT, O_TELE, O_MISSING, O_STATS, O_BITRATE, O_IGNORE_BL };
+    enum { O_WAITS = 256, O_PRIO, O_CPU, O_ACT, O_START, O_EXIT, O_TELE, O_MISSING, O_STATS, O_BITRATE, O_IGNORE_BL,
+           O_USER };
     static const struct option longs[] = {
         {"bus", required_argument, 0, 'b'},      {"model", required_argument, 0, 'm'},
         {"drives", required_argument, 0, 'd'},   {"profile", required_argument, 0, 'p'},
@@ -103,6 +105,7 @@ static int parse_options(int argc, char **argv, options *o)
         {"telemetry-every", required_argument, 0, O_TELE}, {"quiet", no_argument, 0, 'q'},
         {"missing-limit", required_argument, 0, O_MISSING}, {"stats-hz", required_argument, 0, O_STATS},
         {"bitrate", required_argument, 0, O_BITRATE}, {"ignore-busload", no_argument, 0, O_IGNORE_BL},
+        {"user", required_argument, 0, O_USER},
         {"help", no_argument, 0, 'h'},           {0, 0, 0, 0}};
     memset(o, 0, sizeof *o);
     o->controller = IRB140_CTRL_CTC;
@@ -161,6 +164,7 @@ static int parse_options(int argc, char **argv, options *o)
             break;
         }
         case O_IGNORE_BL: o->ignore_busload = 1; break;
+        case O_USER: o->user = optarg; break;
         case 'q': o->quiet = 1; break;
         case 'h': fputs(usage_text, stdout); exit(0);
         default: fputs(usage_text, stderr); return -1;
@@ -237,6 +241,8 @@ typedef struct loop_thread {
     options *opt;
     int rc;
     volatile int done;
+    volatile int setup_done; /* the loop thread's real-time setup is over */
+    volatile int go;         /* the owner has dropped root (if asked): start cycling */
 } loop_thread;
 
 /* Provided by rt/alloc_count.c in irb140-rt-alloccheck only. */
@@ -246,10 +252,12 @@ long rt_alloc_count_get(void) __attribute__((weak));
 static void *loop_main(void *arg)
 {
     loop_thread *t = arg;
-    rt_setup_request req = {t->opt->priority, t->opt->cpu, 1, 256 * 1024};
+    rt_setup_request req = {t->opt->priority, t->opt->cpu, t->opt->user ? 2 : 1, 256 * 1024};
     rt_setup_result res;
     rt_setup_apply(&req, &res);
     rt_setup_report(&req, &res, stderr);
+    __atomic_store_n(&t->setup_done, 1, __ATOMIC_RELEASE);
+    while (!__atomic_load_n(&t->go, __ATOMIC_ACQUIRE)) usleep(1000);
     if (rt_alloc_count_arm) rt_alloc_count_arm(); /* from here on the loop must not allocate */
     t->rc = rt_loop_run(t->loop);
     __atomic_store_n(&t->done, 1, __ATOMIC_RELEASE);
@@ -334,12 +342,33 @@ int main(int argc, char **argv)
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
 
-    loop_thread lt = {&loop, &o, 0, 0};
+    if (o.user && geteuid() != 0) {
+        fprintf(stderr, "irb140-rt: --user %s: not running as root, nothing to drop\n", o.user);
+        o.user = NULL;
+    } else if (!o.user && geteuid() == 0) {
+        fprintf(stderr, "irb140-rt: warning: running as root; --user NAME drops root after the real-time setup\n");
+    }
+    loop_thread lt = {&loop, &o, 0, 0, 0, 0};
     pthread_t thread;
     if ((rc = pthread_create(&thread, NULL, loop_main, &lt)) != 0) {
         fprintf(stderr, "irb140-rt: pthread_create: %s\n", strerror(rc));
         return 1;
     }
+    if (o.user) {
+        /* root was needed for SCHED_FIFO, mlockall and affinity only: leave it now */
+        while (!__atomic_load_n(&lt.setup_done, __ATOMIC_ACQUIRE)) usleep(1000);
+        if (rt_drop_root(o.user, stderr) != 0) {
+            loop.stop = 1;
+            __atomic_store_n(&lt.go, 1, __ATOMIC_RELEASE);
+            pthread_join(thread, NULL);
+            bridge_destroy(bridge);
+            drive_bus_close(&bus);
+            return 1;
+        }
+        printf("irb140-rt: dropped root: running as %s\n", o.user);
+        fflush(stdout);
+    }
+    __atomic_store_n(&lt.go, 1, __ATOMIC_RELEASE);
     /* a line per second from the windows of the last second */
     const int64_t windows_per_line = (int64_t)(o.stats_hz + 0.5) > 0 ? (int64_t)(o.stats_hz + 0.5) : 1;
     int64_t printed_seq = 0;

@@ -4,7 +4,11 @@
 #include <sched.h>
 #include <stdio.h>
 #include <string.h>
+#include <grp.h>
+#include <pwd.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
+#include <unistd.h>
 #include "rt_setup.h"
 
 /* Touch the stack so that later page faults cannot happen inside the loop. */
@@ -21,7 +25,7 @@ void rt_setup_apply(const rt_setup_request *req, rt_setup_result *res)
 {
     memset(res, 0, sizeof *res);
     if (req->lock_memory) {
-        if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0)
+        if (mlockall(req->lock_memory == 2 ? MCL_CURRENT : MCL_CURRENT | MCL_FUTURE) == 0)
             res->mlock_ok = 1;
         else
             res->mlock_errno = errno;
@@ -50,6 +54,40 @@ void rt_setup_apply(const rt_setup_request *req, rt_setup_result *res)
         prefault_stack(req->stack_bytes);
         res->stack_ok = 1;
     }
+}
+
+int rt_drop_root(const char *user, void *stream)
+{
+    FILE *out = stream;
+    errno = 0;
+    const struct passwd *pw = getpwnam(user);
+    if (!pw) {
+        fprintf(out, "irb140-rt: getpwnam(%s): %s\n", user, errno ? strerror(errno) : "no such user");
+        return -1;
+    }
+    const uid_t uid = pw->pw_uid;
+    const gid_t gid = pw->pw_gid;
+    if (setgroups(0, NULL) != 0) {
+        fprintf(out, "irb140-rt: setgroups: %s\n", strerror(errno));
+        return -1;
+    }
+    if (setresgid(gid, gid, gid) != 0) {
+        fprintf(out, "irb140-rt: setresgid(%u): %s\n", (unsigned)gid, strerror(errno));
+        return -1;
+    }
+    if (setresuid(uid, uid, uid) != 0) {
+        fprintf(out, "irb140-rt: setresuid(%u): %s\n", (unsigned)uid, strerror(errno));
+        return -1;
+    }
+    if (prctl(PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0) != 0) {
+        fprintf(out, "irb140-rt: prctl(PR_SET_NO_NEW_PRIVS): %s\n", strerror(errno));
+        return -1;
+    }
+    if (setuid(0) == 0) { /* must not be able to go back */
+        fprintf(out, "irb140-rt: root could be regained after dropping it\n");
+        return -1;
+    }
+    return 0;
 }
 
 int rt_setup_report(const rt_setup_request *req, const rt_setup_result *res, void *stream)

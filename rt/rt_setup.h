@@ -9,7 +9,8 @@
 typedef struct rt_setup_request {
     int priority;      /* SCHED_FIFO priority 1..99; 0: leave the scheduler alone */
     int cpu;           /* CPU to pin the calling thread to; < 0: no affinity      */
-    int lock_memory;   /* nonzero: mlockall(MCL_CURRENT | MCL_FUTURE)            */
+    int lock_memory;   /* 1: mlockall(MCL_CURRENT | MCL_FUTURE); 2: MCL_CURRENT only (when
+                          root is dropped later: future locks would count against a user's limit) */
     long stack_bytes;  /* bytes of stack to touch now; 0: none                    */
 } rt_setup_request;
 
@@ -22,6 +23,13 @@ typedef struct rt_setup_result {
 
 /* Apply to the calling thread. Never fails; see the result. */
 void rt_setup_apply(const rt_setup_request *req, rt_setup_result *res);
+
+/*
+ * Leave root for `user` (process-wide: supplementary groups, gid, uid), then forbid regaining
+ * privileges (PR_SET_NO_NEW_PRIVS). SCHED_FIFO and the locked pages stay. Returns 0, or -1 with
+ * a perror-style line on `out` naming the call that failed.
+ */
+int rt_drop_root(const char *user, void *out);
 
 /* Write one "warning: ..." line per refused step to `out` (a FILE *). Returns how many. */
 int rt_setup_report(const rt_setup_request *req, const rt_setup_result *res, void *out);

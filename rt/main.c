@@ -349,8 +349,17 @@ int main(int argc, char **argv)
         fprintf(stderr, "irb140-rt: warning: running as root; --user NAME drops root after the real-time setup\n");
     }
     loop_thread lt = {&loop, &o, 0, 0, 0, 0};
+    /* the loop thread never takes SIGINT/SIGTERM (no EINTR in its cycle): it inherits this
+       mask; the main thread unblocks them again and turns them into loop.stop */
+    sigset_t stop_signals, previous;
+    sigemptyset(&stop_signals);
+    sigaddset(&stop_signals, SIGINT);
+    sigaddset(&stop_signals, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &stop_signals, &previous);
     pthread_t thread;
-    if ((rc = pthread_create(&thread, NULL, loop_main, &lt)) != 0) {
+    rc = pthread_create(&thread, NULL, loop_main, &lt);
+    pthread_sigmask(SIG_SETMASK, &previous, NULL);
+    if (rc != 0) {
         fprintf(stderr, "irb140-rt: pthread_create: %s\n", strerror(rc));
         return 1;
     }

@@ -2,15 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wshadow"
-#pragma GCC diagnostic ignored "-Wunused-parameter"
-#endif
-#include <ceres/ceres.h>
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
+#include "ceres.hpp"
 
 namespace ident {
 

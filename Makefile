@@ -4,7 +4,7 @@ BUILD_ASAN ?= build-asan
 JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_ARGS ?=
 
-.PHONY: all deps configure build run demo-kin identify test test-asan bench clean
+.PHONY: all deps configure build run demo-kin identify test test-asan bench bench-pinocchio bench-rt bench-all clean
 
 all: build
 
@@ -43,6 +43,20 @@ identify: build
 
 bench: build
 	@for b in $(BUILD)/bench/bench-*; do echo "== $$b"; $$b || exit 1; done
+
+# the library against Pinocchio (PyPI `pin` in a venv under BUILD_PIN), pinned to CPU 0
+BUILD_PIN ?= build-pin
+bench-pinocchio: deps
+	cmake -S bench/pinocchio -B $(BUILD_PIN) -G Ninja
+	cmake --build $(BUILD_PIN) -j $(JOBS)
+	taskset -c 0 $(BUILD_PIN)/bench-pinocchio
+
+# the executive against cyclictest, plant, simulator, gain search, bus load (BENCH_RT_ARGS="-d 60 -k 3")
+BENCH_RT_ARGS ?=
+bench-rt: build
+	scripts/bench-rt.sh -b $(BUILD) $(BENCH_RT_ARGS)
+
+bench-all: bench bench-pinocchio bench-rt
 
 clean:
 	rm -rf $(BUILD) $(BUILD_ASAN)

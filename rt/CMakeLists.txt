@@ -36,6 +36,9 @@ if(IRB140_BUILD_TESTS)
   # Real time on a shared machine: run alone, ask for SCHED_FIFO (refused → a warning), and
   # allow the scheduler's pauses a few more cycles before the feedback watchdog trips.
   add_test(NAME rt_thesis_ctc_realtime COMMAND ${sys} 47403 7903 5000 "--watchdog 500" -- --priority 80 --missing-limit 20)
+  # the same with the spin before each deadline (system_run.sh: no cycle starts before its deadline)
+  add_test(NAME rt_thesis_ctc_realtime_wake_early COMMAND ${sys} 47409 7909 5000 "--watchdog 500" -- --priority 80 --missing-limit 20 --wake-early 50)
+  set_tests_properties(rt_thesis_ctc_realtime_wake_early PROPERTIES RUN_SERIAL TRUE TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS")
   set_tests_properties(rt_thesis_ctc_realtime PROPERTIES RUN_SERIAL TRUE)
   add_test(NAME rt_thesis_pid_realtime COMMAND ${sys} 47405 7905 5000 "--watchdog 500" -- --controller pid --priority 80 --missing-limit 20)
   set_tests_properties(rt_thesis_pid_realtime PROPERTIES RUN_SERIAL TRUE TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS")
@@ -62,6 +65,13 @@ if(IRB140_BUILD_TESTS)
   add_test(NAME rt_drops_root
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/drop_root.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 47407 7907)
   set_tests_properties(rt_drops_root PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "PASS")
+  # --cpu: the loop alone on its CPU, the other threads off it; --cpu-latency held while running.
+  add_test(NAME rt_cpu_placement
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpu_placement.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 47408 7908)
+  set_tests_properties(rt_cpu_placement PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "PASS")
+  add_test(NAME rt_wake_early_bound COMMAND irb140-rt --rate 1000 --wake-early 500 --priority 0)
+  set_tests_properties(rt_wake_early_bound PROPERTIES
+    PASS_REGULAR_EXPRESSION "--wake-early 500 us is half the period \\(1000 us\\) or more")
   # Bad options are refused with the option named.
   add_test(NAME rt_bad_option COMMAND irb140-rt --omega nan)
   set_tests_properties(rt_bad_option PROPERTIES PASS_REGULAR_EXPRESSION "--omega: 'nan' is not a number")

@@ -39,7 +39,11 @@ static const char usage_text[] =
     "      --waits             the thesis trajectory with its 1 s waits\n"
     "  -u, --lcm URL           LCM URL (default udpm://239.255.76.67:7667?ttl=0)\n"
     "      --priority N        SCHED_FIFO priority of the loop thread (default 80; 0: none)\n"
-    "      --cpu N             pin the loop thread to CPU N\n"
+    "      --cpu N             pin the loop thread to CPU N; the other threads keep off it\n"
+    "      --wake-early US     sleep to US us before each deadline and spin the rest (absorbs a slow\n"
+    "                          wake-up of an idle CPU; costs US/period of the loop's CPU; default 0)\n"
+    "      --cpu-latency US    hold /dev/cpu_dma_latency at US us while running (default 0 in real\n"
+    "                          time, as cyclictest does: no deep idle states; -1: leave it)\n"
     "  -T, --duration S        stop after S s (default: until signalled)\n"
     "  -l, --log FILE          write an LCM log of everything published\n"
     "  -L, --lockstep          no sleeping: for irb140-plant --lockstep\n"
@@ -70,9 +74,9 @@ static void on_signal(int sig)
 typedef struct options {
     const char *bus, *model, *drives, *profile, *program, *lcm, *log, *user;
     int controller, waits, priority, cpu, lockstep, activate, start, exit_when_done, telemetry_every, quiet;
-    int missing_limit, ignore_busload;
+    int missing_limit, ignore_busload, cpu_latency;
     double nominal_bitrate, data_bitrate;
-    double omega, rate, duration, stats_hz;
+    double omega, rate, duration, stats_hz, wake_early_us;
 } options;
 
 static int parse_double(const char *opt, const char *text, double lo, double hi, double *out)
@@ -91,7 +95,7 @@ static int parse_double(const char *opt, const char *text, double lo, double hi,
 static int parse_options(int argc, char **argv, options *o)
 {
     enum { O_WAITS = 256, O_PRIO, O_CPU, O_ACT, O_START, O_EXIT, O_TELE, O_MISSING, O_STATS, O_BITRATE, O_IGNORE_BL,
-           O_USER };
+           O_USER, O_CPU_LAT, O_WAKE_EARLY };
     static const struct option longs[] = {
         {"bus", required_argument, 0, 'b'},      {"model", required_argument, 0, 'm'},
         {"drives", required_argument, 0, 'd'},   {"profile", required_argument, 0, 'p'},
@@ -105,7 +109,8 @@ static int parse_options(int argc, char **argv, options *o)
         {"telemetry-every", required_argument, 0, O_TELE}, {"quiet", no_argument, 0, 'q'},
         {"missing-limit", required_argument, 0, O_MISSING}, {"stats-hz", required_argument, 0, O_STATS},
         {"bitrate", required_argument, 0, O_BITRATE}, {"ignore-busload", no_argument, 0, O_IGNORE_BL},
-        {"user", required_argument, 0, O_USER},
+        {"user", required_argument, 0, O_USER}, {"cpu-latency", required_argument, 0, O_CPU_LAT},
+        {"wake-early", required_argument, 0, O_WAKE_EARLY},
         {"help", no_argument, 0, 'h'},           {0, 0, 0, 0}};
     memset(o, 0, sizeof *o);
     o->controller = IRB140_CTRL_CTC;
@@ -113,6 +118,7 @@ static int parse_options(int argc, char **argv, options *o)
     o->rate = 1000.0;
     o->priority = 80;
     o->cpu = -1;
+    o->cpu_latency = -2; /* not given: decided below */
     o->telemetry_every = 1;
     o->stats_hz = 10.0;
     o->nominal_bitrate = 1e6;
@@ -165,6 +171,8 @@ static int parse_options(int argc, char **argv, options *o)
         }
         case O_IGNORE_BL: o->ignore_busload = 1; break;
         case O_USER: o->user = optarg; break;
+        case O_WAKE_EARLY: if (parse_double("--wake-early", optarg, 0, 1e6, &o->wake_early_us)) return -1; break;
+        case O_CPU_LAT: if (parse_double("--cpu-latency", optarg, -1, 1e6, &v)) return -1; o->cpu_latency = (int)v; break;
         case 'q': o->quiet = 1; break;
         case 'h': fputs(usage_text, stdout); exit(0);
         default: fputs(usage_text, stderr); return -1;
@@ -174,6 +182,12 @@ static int parse_options(int argc, char **argv, options *o)
         fprintf(stderr, "irb140-rt: unexpected argument '%s'\n", argv[optind]);
         return -1;
     }
+    if (o->wake_early_us * o->rate >= 0.5e6) {
+        fprintf(stderr, "irb140-rt: --wake-early %g us is half the period (%g us) or more: the loop would spin most of the time\n",
+                o->wake_early_us, 1e6 / o->rate);
+        return -1;
+    }
+    if (o->cpu_latency == -2) o->cpu_latency = o->priority > 0 && !o->lockstep ? 0 : -1;
     return 0;
 }
 
@@ -252,7 +266,7 @@ long rt_alloc_count_get(void) __attribute__((weak));
 static void *loop_main(void *arg)
 {
     loop_thread *t = arg;
-    rt_setup_request req = {t->opt->priority, t->opt->cpu, t->opt->user ? 2 : 1, 256 * 1024};
+    rt_setup_request req = {t->opt->priority, t->opt->cpu, t->opt->user ? 2 : 1, 256 * 1024, t->opt->cpu_latency};
     rt_setup_result res;
     rt_setup_apply(&req, &res);
     rt_setup_report(&req, &res, stderr);
@@ -268,6 +282,14 @@ int main(int argc, char **argv)
 {
     options o;
     if (parse_options(argc, argv, &o)) return 2;
+    /* this thread (LCM, statistics) and every thread started from now on (LCM's, the loop) keep off the loop's CPU; the loop thread
+       inherits the mask and then pins itself */
+    const int off = rt_keep_off_cpu(o.cpu);
+    if (off < 0)
+        fprintf(stderr, "warning: sched_setaffinity(all CPUs but %d) refused: %s; the LCM thread may share the loop's CPU\n",
+                o.cpu, strerror(errno));
+    else if (off > 0)
+        fprintf(stderr, "warning: CPU %d is the only CPU allowed: the LCM thread shares it with the loop\n", o.cpu);
     static setup s;
     if (load_setup(&o, &s)) return 1;
 
@@ -326,6 +348,7 @@ int main(int argc, char **argv)
     loop.auto_start = o.start;
     loop.exit_when_done = o.exit_when_done;
     loop.window_s = 1.0 / o.stats_hz;
+    loop.wake_early_ns = (int64_t)(o.wake_early_us * 1e3);
 
     char err[256];
     bridge_config bc = {o.lcm, o.log, &s.model, s.program.name, 10.0, 50.0, 20};
@@ -363,6 +386,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "irb140-rt: pthread_create: %s\n", strerror(rc));
         return 1;
     }
+    pthread_setname_np(thread, "irb140-loop"); /* a name for ps/top/perf; failure is harmless */
     if (o.user) {
         /* root was needed for SCHED_FIFO, mlockall and affinity only: leave it now */
         while (!__atomic_load_n(&lt.setup_done, __ATOMIC_ACQUIRE)) usleep(1000);

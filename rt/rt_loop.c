@@ -12,6 +12,26 @@ static void sleep_until(int64_t t_ns)
     }
 }
 
+static inline void cpu_relax(void)
+{
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#elif defined(__aarch64__)
+    __asm__ __volatile__("yield");
+#endif
+}
+
+/* Sleep to `early_ns` before t_ns, then spin to t_ns (clock_gettime is a vDSO call: no system call). */
+static void wake_at(int64_t t_ns, int64_t early_ns)
+{
+    if (early_ns <= 0) {
+        sleep_until(t_ns);
+        return;
+    }
+    if (drive_bus_now_ns() < t_ns - early_ns) sleep_until(t_ns - early_ns);
+    while (drive_bus_now_ns() < t_ns) cpu_relax();
+}
+
 void loop_window_reset(loop_window *w)
 {
     timing_stats_reset(&w->period_jitter);
@@ -86,7 +106,7 @@ int rt_loop_run(rt_loop *loop)
     int done_hold = 0;
     int rc = 0;
     for (;;) {
-        if (!ex->p.lockstep) sleep_until(next);
+        if (!ex->p.lockstep) wake_at(next, loop->wake_early_ns);
         const int64_t wake = drive_bus_now_ns();
         if (!ex->p.lockstep) {
             timing_stats_add(&w->wakeup, (double)(wake - next) / 1e3);

@@ -4,6 +4,12 @@
  * a cycle whose work ends after the next deadline is an overrun; the schedule then skips
  * ahead to the first deadline still in the future (missed cycles are counted, never run in
  * a burst). In lockstep mode there is no sleeping: the plant steps once per SYNC.
+ *
+ * Waking: clock_nanosleep to the deadline (the same path as cyclictest), or, with wake_early_ns
+ * > 0, to wake_early_ns before it and then a spin on CLOCK_MONOTONIC to the deadline: an idle
+ * CPU (a halted vCPU above all) takes tens of microseconds to take its timer interrupt at
+ * times; the spin absorbs lateness up to wake_early_ns, at the cost of that fraction of the
+ * loop's CPU per period. The wake-up latency is measured after the spin either way.
  */
 #ifndef IRB140_RT_LOOP_H
 #define IRB140_RT_LOOP_H
@@ -32,6 +38,7 @@ typedef struct rt_loop {
     loop_window window[2];      /* double buffer: the loop writes window[seq & 1 ^ 1] */
     loop_window total;
     double window_s;            /* window length, default 1 s */
+    int64_t wake_early_ns;      /* > 0: sleep to this much before each deadline, spin the rest */
     int exit_status;            /* 0 clean; 1 ended in FAULT */
 } rt_loop;
 

@@ -1,5 +1,7 @@
 #define _GNU_SOURCE
 #include <errno.h>
+#include <fcntl.h>
+#include <stdint.h>
 #include <pthread.h>
 #include <sched.h>
 #include <stdio.h>
@@ -54,6 +56,32 @@ void rt_setup_apply(const rt_setup_request *req, rt_setup_result *res)
         prefault_stack(req->stack_bytes);
         res->stack_ok = 1;
     }
+    if (req->cpu_latency_us >= 0) {
+        /* the kernel keeps the request while the file is open: the descriptor is left open on
+           purpose and closed by the process's exit */
+        const int fd = open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);
+        const int32_t value = req->cpu_latency_us;
+        if (fd < 0) {
+            res->cpu_latency_errno = errno;
+        } else if (write(fd, &value, sizeof value) != (ssize_t)sizeof value) {
+            res->cpu_latency_errno = errno;
+            close(fd);
+        } else {
+            res->cpu_latency_ok = 1;
+        }
+    }
+}
+
+int rt_keep_off_cpu(int cpu)
+{
+    if (cpu < 0) return 0;
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (sched_getaffinity(0, sizeof set, &set) != 0) return -1;
+    if (cpu >= CPU_SETSIZE || !CPU_ISSET(cpu, &set)) return 0; /* already off it */
+    CPU_CLR(cpu, &set);
+    if (CPU_COUNT(&set) == 0) return 1;
+    return sched_setaffinity(0, sizeof set, &set) == 0 ? 0 : -1;
 }
 
 int rt_drop_root(const char *user, void *stream)
@@ -108,6 +136,11 @@ int rt_setup_report(const rt_setup_request *req, const rt_setup_result *res, voi
         fprintf(out, "warning: pthread_setschedparam(SCHED_FIFO, %d) refused: %s; running with the default "
                      "scheduler (give CAP_SYS_NICE or an rtprio limit)\n",
                 req->priority, strerror(res->fifo_errno));
+        ++n;
+    }
+    if (req->cpu_latency_us >= 0 && !res->cpu_latency_ok) {
+        fprintf(out, "warning: /dev/cpu_dma_latency (%d us) refused: %s; the CPU may sleep in deep idle "
+                     "states between cycles\n", req->cpu_latency_us, strerror(res->cpu_latency_errno));
         ++n;
     }
     return n;

@@ -3,21 +3,30 @@
 # the daemons' memory, the bus load and the gain search. Prints Markdown tables (the format of
 # docs/performance.md). Needs a Release build (make build) and rt-tests (scripts/deps/bench.txt).
 #
-# Usage: scripts/bench-rt.sh [-b BUILD] [-d SECONDS] [-c CPU] [-p PRIORITY] [-r RATES] [-n REPEATS] [--quick]
+# Usage: scripts/bench-rt.sh [-b BUILD] [-d SECONDS] [-k ROUNDS] [-c CPU] [-p PRIORITY] [-r RATES]
+#                            [-w US] [-n REPEATS] [--latency-only] [--quick]
 #   -b BUILD     build tree (default: build)
 #   -d SECONDS   length of each latency run (default 10; the thesis program is 18 s long)
-#   -c CPU       CPU of the loop threads, cyclictest's and the executive's (default 1)
+#   -k ROUNDS    interleaved latency rounds per rate (default 1): each round runs cyclictest,
+#                the executive, the executive with --wake-early, then cyclictest and the
+#                executive together; tables give medians over the rounds with min-max
+#   -c CPU       CPU of the loop threads, cyclictest's and the executive's (default 1); the
+#                plant (standing in for the drives, other hardware on a real robot) and the
+#                executive's other threads run on the other CPUs
 #   -p PRIORITY  SCHED_FIFO priority of both (default 80; the plant gets PRIORITY-10)
 #   -r RATES     control rates in Hz (default "1000 4000")
+#   -w US        --wake-early of the third run of each round (default 20; 0: no such run)
 #   -n REPEATS   repeats of the simulator and gain-search timings (default 3)
+#   --latency-only  only the executive-vs-cyclictest part
 #   --quick      -d 3 -n 1, for a smoke run
+# Example (the figures of docs/performance.md): scripts/bench-rt.sh -d 60 -k 3 --latency-only
 # Real-time priorities need root or CAP_SYS_NICE; without them the runs go on unprivileged and
 # the report says so. Each run uses its own bus port and LCM port on the loopback.
 set -uo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/.." && pwd)
-build=build dur=10 cpu=1 prio=80 rates="1000 4000" repeats=3
+build=build dur=10 cpu=1 prio=80 rates="1000 4000" repeats=3 rounds=1 early=20 latency_only=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
     -b) build=$2; shift 2 ;;
@@ -26,8 +35,11 @@ while [[ $# -gt 0 ]]; do
     -p) prio=$2; shift 2 ;;
     -r) rates=$2; shift 2 ;;
     -n) repeats=$2; shift 2 ;;
+    -k) rounds=$2; shift 2 ;;
+    -w) early=$2; shift 2 ;;
+    --latency-only) latency_only=1; shift ;;
     --quick) dur=3; repeats=1; shift ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,25p' "$0"; exit 0 ;;
     *) echo "bench-rt: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -51,7 +63,7 @@ echo "# System benchmarks ($(date +%F))"
 echo
 echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //'), $(nproc) cores," \
      "Linux $(uname -r), load average $(cut -d' ' -f1-3 /proc/loadavg)"
-echo "command: scripts/bench-rt.sh -b ${build#$top/} -d $dur -c $cpu -p $prio -r \"$rates\" -n $repeats"
+echo "command: scripts/bench-rt.sh -b ${build#$top/} -d $dur -k $rounds -c $cpu -p $prio -r \"$rates\" -w $early -n $repeats$([[ $latency_only = 1 ]] && echo ' --latency-only')"
 [[ $chrt_ok = 1 ]] || echo "note: no permission for SCHED_FIFO: latency figures are for normal scheduling"
 echo
 
@@ -91,12 +103,17 @@ run_cyclictest() { # rate out_hist
   local interval=$((1000000 / $1))
   fifo "$prio" "$ct" -m -q -p "$prio" -a "$cpu" -t1 -i "$interval" -D "${dur}s" -h 5000 --histfile="$2" >/dev/null 2>&1
 }
-run_executive() { # rate out_file rss_file_plant rss_file_rt
+# The plant stands in for the drives (other hardware on a real robot): it runs off the loop CPU.
+others=$(taskset -pc $$ 2>/dev/null | sed 's/.*: //' | tr ',' '\n' |
+         awk -F- -v c="$cpu" '{ hi = ($2 == "" ? $1 : $2); for (i = $1; i <= hi; i++) if (i != c) printf "%s%d", (n++ ? "," : ""), i }')
+plant_pin=()
+[[ -n "$others" ]] && plant_pin=(taskset -c "$others")
+run_executive() { # rate out_file rss_file_plant rss_file_rt [extra irb140-rt options]
   next_port
   local bus="udp://239.255.40.1:$port" lcm="udpm://239.255.76.67:$((7700 + port % 200))?ttl=0"
   # SYNC watchdog: 10 ms whatever the rate (a fixed number of periods would be 2.5 ms at 4 kHz)
-  /usr/bin/time -v -o "$3" chrt -f $((prio - 10)) "$plant" --bus "$bus" -m "$model" -d "$drives" --rate "$1" \
-    --watchdog $(( $1 / 100 > 10 ? $1 / 100 : 10 )) --duration $((dur + 5)) >"$2.plant" 2>&1 &
+  /usr/bin/time -v -o "$3" "${plant_pin[@]}" chrt -f $((prio - 10)) "$plant" --bus "$bus" -m "$model" -d "$drives" \
+    --rate "$1" --watchdog $(( $1 / 100 > 10 ? $1 / 100 : 10 )) --duration $((dur + 5)) >"$2.plant" 2>&1 &
   local pp=$!
   pids+=("$pp")
   sleep 0.5
@@ -104,8 +121,8 @@ run_executive() { # rate out_file rss_file_plant rss_file_rt
   [[ $chrt_ok = 1 ]] || prio_args=(--priority 0)
   # the user-space bus has no bit rate: rates a real CAN FD bus could not carry are allowed here
   /usr/bin/time -v -o "$4" "$rt" --bus "$bus" --rate "$1" --start --duration "$dur" "${prio_args[@]}" \
-    --cpu "$cpu" --missing-limit 50 --ignore-busload -q --lcm "$lcm" >"$2" 2>&1
-  # /usr/bin/time ignores SIGINT: signal the plant itself (time's child, then chrt's exec)
+    --cpu "$cpu" --missing-limit 50 --ignore-busload -q --lcm "$lcm" "${@:5}" >"$2" 2>&1
+  # /usr/bin/time ignores SIGINT: signal the plant itself (time's child, then taskset's/chrt's exec)
   local child
   child=$(pgrep -P "$pp" 2>/dev/null | head -1)
   [[ -n "$child" ]] && kill -INT "$child" 2>/dev/null
@@ -114,74 +131,116 @@ run_executive() { # rate out_file rss_file_plant rss_file_rt
 rss_kib() { grep -m1 'Maximum resident set size' "$1" 2>/dev/null | awk '{print $NF}'; }
 
 # ---- executive vs cyclictest ------------------------------------------------------------------
-echo "## Executive vs cyclictest (wake-up latency, us; ${dur} s per run, CPU $cpu, SCHED_FIFO $prio)"
-echo
+# One record per run and round: "min avg p99 p99.9 max overruns" appended to $tmp/S_RATE_RUN_WHO;
+# per-round p99.9 ratios to $tmp/R_RATE_RUN; the executive's I/O, compute, losses to $tmp/X_RATE_RUN.
+record_ct() { # hist rate run
+  hist_stats "$1" $((1000000 / $2)) >>"$tmp/S_$2_$3_cyclictest"
+}
+record_rt() { # out rate run ct_p999
+  local f=$1 e
+  e=$(rt_row "$f" "wake-up latency" | awk '{print $2, $3, $4, $5, $6}')
+  if [[ -z "$e" ]]; then
+    echo "$(head -1 "$f" | sed 's/|/\\|/g')" >"$tmp/F_$2_$3"
+    return
+  fi
+  echo "$e $(rt_overruns "$f")" >>"$tmp/S_$2_$3_executive"
+  awk -v a="$(awk '{print $4}' <<<"$e")" -v b="$4" 'BEGIN { if (b > 0) printf "%.2f\n", a / b }' >>"$tmp/R_$2_$3"
+  echo "$(rt_row "$f" "I/O (SYNC -> 6 feedback)" | awk '{print $4, $6}') $(rt_row "$f" "compute (update)" | awk '{print $4, $6}')" \
+       "$(rt_lost "$f") $(rt_final "$f" | tr ' ' '_')" >>"$tmp/X_$2_$3"
+}
+col() { awk -v c="$2" '{print $c}' "$1"; }
+agg_row() { # rate run who -> table row
+  local f="$tmp/S_$1_$2_$3"
+  if [[ ! -s "$f" ]]; then
+    echo "| $1 Hz | $2 | $3 | did not run: $(cat "$tmp/F_$1_$2" 2>/dev/null) | | | | | | | |"
+    return
+  fi
+  local mn avg p99 p999 lo hi mx over per ratio=""
+  mn=$(col "$f" 1 | sort -g | head -1); avg=$(col "$f" 2 | median | awk '{printf "%.1f", $1}')
+  p99=$(col "$f" 3 | median | awk '{printf "%g", $1}')
+  p999=$(col "$f" 4 | median | awk '{printf "%g", $1}'); read -r lo hi < <(col "$f" 4 | minmax | awk '{printf "%g %g", $1, $2}')
+  mx=$(col "$f" 5 | sort -g | tail -1); over=$(col "$f" 6 | awk '{s += $1} END {print s + 0}')
+  per=$(col "$f" 4 | awk '{printf "%s%g", (NR > 1 ? ", " : ""), $1}')
+  if [[ $3 = executive && -s "$tmp/R_$1_$2" ]]; then
+    local rm rlo rhi
+    rm=$(median <"$tmp/R_$1_$2" | awk '{printf "%.2f", $1}'); read -r rlo rhi < <(minmax <"$tmp/R_$1_$2")
+    ratio="**$rm** ($rlo–$rhi)"
+  fi
+  echo "| $1 Hz | $2 | $3 | $mn | $avg | $p99 | $p999 ($lo–$hi) | $per | $mx | $over | $ratio |"
+}
 if [[ -z "$ct" ]]; then
+  echo "## Executive vs cyclictest"
+  echo
   echo "cyclictest not installed (Debian rt-tests: scripts/setup-deps.sh): skipped"
 elif ! have "$plant" || ! have "$rt"; then
+  echo "## Executive vs cyclictest"
+  echo
   echo "irb140-plant or irb140-rt not built in $build: skipped"
 else
-  echo "| rate | run | who | min | avg | p99 | p99.9 | max | overruns | p99.9 ratio exec/cyclictest (goal ≤ 1.2) |"
-  echo "|---|---|---|---|---|---|---|---|---|---|"
-  declare -A io99 comp99 compmax lost final
+  runs="alone"
+  [[ "$early" != 0 ]] && runs="$runs early"
+  runs="$runs together"
   for rate in $rates; do
-    period=$((1000000 / rate))
-    # one after the other
-    run_cyclictest "$rate" "$tmp/ct_$rate.hist"
-    read -r c_min c_avg c_p99 c_p999 c_max c_over < <(hist_stats "$tmp/ct_$rate.hist" "$period")
-    run_executive "$rate" "$tmp/rt_$rate.txt" "$tmp/rss_plant_$rate" "$tmp/rss_rt_$rate"
-    e_min= e_avg= e_p99= e_p999= e_max=
-    read -r _ e_min e_avg e_p99 e_p999 e_max < <(rt_row "$tmp/rt_$rate.txt" "wake-up latency")
-    e_over=$(rt_overruns "$tmp/rt_$rate.txt")
-    ratio=$(awk -v a="$e_p999" -v b="$c_p999" 'BEGIN { if (b > 0 && a != "") printf "%.2f", a / b; else print "-" }')
-    echo "| $rate Hz | alone | cyclictest | $c_min | $c_avg | $c_p99 | $c_p999 | $c_max | $c_over | |"
-    if [[ -z "${e_p999:-}" ]]; then  # the executive refused to run (e.g. the bus-load check)
-      echo "| $rate Hz | alone | executive | did not run: $(head -1 "$tmp/rt_$rate.txt" | sed 's/|/\\|/g') | | | | | | |"
-    else
-      echo "| $rate Hz | alone | executive | $e_min | $e_avg | $e_p99 | $e_p999 | $e_max | ${e_over:--} | $ratio |"
-    fi
-    io99[$rate,alone]=$(rt_row "$tmp/rt_$rate.txt" "I/O (SYNC -> 6 feedback)" | awk '{print $4 " / " $6}')
-    comp99[$rate,alone]=$(rt_row "$tmp/rt_$rate.txt" "compute (update)" | awk '{print $4 " / " $6}')
-    lost[$rate,alone]=$(rt_lost "$tmp/rt_$rate.txt")
-    final[$rate,alone]=$(rt_final "$tmp/rt_$rate.txt")
-    # together, same CPU and priority
-    run_cyclictest "$rate" "$tmp/ctt_$rate.hist" &
-    ctp=$!
-    run_executive "$rate" "$tmp/rtt_$rate.txt" "$tmp/rsst_plant_$rate" "$tmp/rsst_rt_$rate"
-    wait "$ctp"
-    read -r c_min c_avg c_p99 c_p999 c_max c_over < <(hist_stats "$tmp/ctt_$rate.hist" "$period")
-    e_min= e_avg= e_p99= e_p999= e_max=
-    read -r _ e_min e_avg e_p99 e_p999 e_max < <(rt_row "$tmp/rtt_$rate.txt" "wake-up latency")
-    e_over=$(rt_overruns "$tmp/rtt_$rate.txt")
-    ratio=$(awk -v a="$e_p999" -v b="$c_p999" 'BEGIN { if (b > 0 && a != "") printf "%.2f", a / b; else print "-" }')
-    echo "| $rate Hz | together | cyclictest | $c_min | $c_avg | $c_p99 | $c_p999 | $c_max | $c_over | |"
-    if [[ -z "${e_p999:-}" ]]; then
-      echo "| $rate Hz | together | executive | did not run: $(head -1 "$tmp/rtt_$rate.txt" | sed 's/|/\\|/g') | | | | | | |"
-    else
-      echo "| $rate Hz | together | executive | $e_min | $e_avg | $e_p99 | $e_p999 | $e_max | ${e_over:--} | $ratio |"
-    fi
-    io99[$rate,together]=$(rt_row "$tmp/rtt_$rate.txt" "I/O (SYNC -> 6 feedback)" | awk '{print $4 " / " $6}')
-    comp99[$rate,together]=$(rt_row "$tmp/rtt_$rate.txt" "compute (update)" | awk '{print $4 " / " $6}')
-    lost[$rate,together]=$(rt_lost "$tmp/rtt_$rate.txt")
-    final[$rate,together]=$(rt_final "$tmp/rtt_$rate.txt")
+    for ((r = 1; r <= rounds; ++r)); do
+      run_cyclictest "$rate" "$tmp/ct.hist"
+      record_ct "$tmp/ct.hist" "$rate" alone
+      c999=$(tail -1 "$tmp/S_${rate}_alone_cyclictest" | awk '{print $4}')
+      run_executive "$rate" "$tmp/rt_$rate.txt" "$tmp/rss_plant_$rate" "$tmp/rss_rt_$rate"
+      record_rt "$tmp/rt_$rate.txt" "$rate" alone "$c999"
+      if [[ "$early" != 0 ]]; then
+        # compared with the cyclictest run of the same round
+        cp "$tmp/S_${rate}_alone_cyclictest" "$tmp/S_${rate}_early_cyclictest"
+        run_executive "$rate" "$tmp/rte_$rate.txt" /dev/null /dev/null --wake-early "$early"
+        record_rt "$tmp/rte_$rate.txt" "$rate" early "$c999"
+      fi
+      # together, same CPU and priority
+      run_cyclictest "$rate" "$tmp/ctt.hist" &
+      ctp=$!
+      run_executive "$rate" "$tmp/rtt_$rate.txt" /dev/null /dev/null
+      wait "$ctp"
+      record_ct "$tmp/ctt.hist" "$rate" together
+      c999=$(tail -1 "$tmp/S_${rate}_together_cyclictest" | awk '{print $4}')
+      record_rt "$tmp/rtt_$rate.txt" "$rate" together "$c999"
+    done
+  done
+  echo "## Executive vs cyclictest (wake-up latency, us; $rounds round(s) of ${dur} s per run, CPU $cpu, SCHED_FIFO $prio)"
+  echo
+  echo "Each round runs cyclictest alone, the executive alone$([[ "$early" != 0 ]] && echo ", the executive with --wake-early $early (\"early\") alone"), then"
+  echo "both together on the same CPU; the ratio of a round is the executive's p99.9 over the cyclictest"
+  echo "p99.9 of the same round (\"early\": the round's cyclictest alone). Medians over the rounds (min–max)."
+  echo
+  echo "| rate | run | who | min | avg | p99 | p99.9 | p99.9 per round | max | overruns | p99.9 ratio exec/cyclictest (goal ≤ 1.2) |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|"
+  for rate in $rates; do
+    for run in $runs; do
+      [[ $run = early ]] || agg_row "$rate" "$run" cyclictest
+      agg_row "$rate" "$run" executive
+    done
   done
   echo
   echo "cyclictest: \`cyclictest -m -q -p $prio -a $cpu -t1 -i PERIOD -D ${dur}s -h 5000\` (1 us buckets);"
   echo "executive: \`irb140-rt --bus udp://… --rate R --start --duration $dur --priority $prio --cpu $cpu --missing-limit 50\`"
-  echo "against \`chrt -f $((prio - 10)) irb140-plant --bus udp://… --rate R\` (real time). Overruns: cyclictest wake-ups"
-  echo "later than one period; the executive's own overrun count."
+  echo "against \`${plant_pin[*]:-} chrt -f $((prio - 10)) irb140-plant --bus udp://… --rate R\` (real time). Overruns: cyclictest"
+  echo "wake-ups later than one period; the executive's own overrun count."
   echo
-  echo "## Executive cycle I/O and compute (us; p99 / max)"
+  echo "## Executive cycle I/O and compute (us; medians of the rounds' p99, worst max)"
   echo
   echo "| rate | run | I/O SYNC → 6 feedback p99 / max (goal p99 ≤ 100 at 1 kHz) | compute (controller + trajectory) p99 / max | feedback frames lost | final state |"
   echo "|---|---|---|---|---|---|"
   for rate in $rates; do
-    for run in alone together; do
-      echo "| $rate Hz | $run | ${io99[$rate,$run]:--} | ${comp99[$rate,$run]:--} | ${lost[$rate,$run]:--} | ${final[$rate,$run]:--} |"
+    for run in $runs; do
+      f="$tmp/X_${rate}_$run"
+      if [[ -s "$f" ]]; then
+        echo "| $rate Hz | $run | $(col "$f" 1 | median) / $(col "$f" 2 | sort -g | tail -1) |" \
+             "$(col "$f" 3 | median) / $(col "$f" 4 | sort -g | tail -1) | $(col "$f" 5 | awk '{s += $1} END {print s + 0}') |" \
+             "$(col "$f" 6 | sort -u | tr '_' ' ' | paste -sd';') |"
+      else
+        echo "| $rate Hz | $run | - | - | - | - |"
+      fi
     done
   done
   echo
-  echo "## Peak RSS of the daemons (KiB, /usr/bin/time -v, the runs above)"
+  echo "## Peak RSS of the daemons (KiB, /usr/bin/time -v, the last round's runs alone)"
   echo
   echo "| rate | irb140-plant | irb140-rt |"
   echo "|---|---|---|"
@@ -190,6 +249,7 @@ else
   done
 fi
 echo
+[[ $latency_only = 1 ]] && exit 0
 
 # ---- plant real-time factor in lockstep -------------------------------------------------------
 echo "## ODE plant real-time factor in lockstep (no bus; \`irb140-plant --bench 20 --profile P --rate 1000 [INTEGRATOR]\`)"

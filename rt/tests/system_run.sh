@@ -38,6 +38,11 @@ run_once() {
   err=$(sed -n 's/^max TCP position error over the program: \([0-9.]*\) um$/\1/p' "$work/rt.log")
   [[ -n "$err" ]] || { echo "FAIL: no error figure in the output"; return 1; }
   awk -v e="$err" -v m="$max_um" 'BEGIN { exit !(e <= m) }' || { echo "FAIL: max TCP error $err um > $max_um um"; return 1; }
+  # in real time no cycle may start before its deadline (with --wake-early: the spin ends on it)
+  wmin=$(awk '/^wake-up latency/ {print $4; exit}' "$work/rt.log")
+  if [[ -n "$wmin" ]] && ! awk -v w="$wmin" 'BEGIN { exit !(w >= 0) }'; then
+    echo "FAIL: a cycle started $wmin us after (i.e. before) its deadline"; return 1
+  fi
   return 0
 }
 

@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# With --cpu N the executive's loop thread runs on CPU N alone and its other threads keep off
+# it; with --cpu-latency 0 it holds /dev/cpu_dma_latency at 0 while it runs and lets go at exit.
+# Usage: cpu_placement.sh BUILD SOURCE BUS_PORT LCM_PORT   (exit 77 = skipped: fewer than 2 CPUs)
+set -u
+build=$1 source=$2
+bus="udp://239.255.40.1:$3"
+lcm="udpm://239.255.76.67:$4?ttl=0"
+allowed=$(taskset -pc $$ | sed 's/.*: //')
+ncpu=$(nproc)
+[[ $ncpu -ge 2 ]] || { echo "SKIP: $ncpu CPU(s) allowed ($allowed): nothing to keep off"; exit 77; }
+# the loop's CPU: the highest allowed one
+loop_cpu=$(tr ',' '\n' <<<"$allowed" | awk -F- '{ hi = ($2 == "" ? $1 : $2); if (hi > m) m = hi } END { print m + 0 }')
+qos=()
+qos_before=""
+if [[ -w /dev/cpu_dma_latency ]]; then
+  qos=(--cpu-latency 0)
+  qos_before=$(od -An -td4 /dev/cpu_dma_latency | tr -d ' ')
+fi
+work=$(mktemp -d)
+pids=()
+trap 'for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; wait "$p" 2>/dev/null; done; rm -rf "$work"' EXIT
+"$build/plant_ode/irb140-plant" --bus "$bus" --lockstep -m "$source/models/irb140.yaml" \
+  -d "$source/models/irb140-drives.yaml" >/dev/null 2>&1 &
+pids+=($!)
+sleep 0.3
+"$build/rt/irb140-rt" --bus "$bus" --lcm "$lcm" --lockstep --priority 0 --start --exit-when-done -q \
+  --cpu "$loop_cpu" "${qos[@]}" >"$work/rt.log" 2>&1 &
+rt=$!
+pids+=($rt)
+fail=0 seen=0 qos_during=""
+for _ in $(seq 200); do
+  loop_task=""
+  for t in /proc/$rt/task/*; do
+    [[ "$(cat "$t/comm" 2>/dev/null)" == irb140-loop ]] && loop_task=$t
+  done
+  if [[ -n "$loop_task" ]]; then
+    sleep 0.2 # past the loop's start: every thread there is
+    [[ ${#qos[@]} -gt 0 ]] && qos_during=$(od -An -td4 /dev/cpu_dma_latency | tr -d ' ')
+    for t in /proc/$rt/task/*; do
+      name=$(cat "$t/comm" 2>/dev/null) || continue
+      list=$(awk '/^Cpus_allowed_list:/ {print $2}' "$t/status")
+      echo "thread $name (${t##*/}): CPUs $list"
+      if [[ $name == irb140-loop ]]; then
+        [[ "$list" == "$loop_cpu" ]] || { echo "FAIL: the loop thread may run on $list, not only on $loop_cpu"; fail=1; }
+      else
+        in=$(tr ',' '\n' <<<"$list" | awk -F- -v c="$loop_cpu" '{ hi = ($2 == "" ? $1 : $2); if (c >= $1 && c <= hi) f = 1 } END { print f + 0 }')
+        [[ $in == 0 ]] || { echo "FAIL: thread $name may run on the loop's CPU $loop_cpu ($list)"; fail=1; }
+      fi
+    done
+    seen=1
+    break
+  fi
+  sleep 0.01
+done
+wait "$rt"; rc=$?
+cat "$work/rt.log"
+[[ $seen == 1 ]] || { echo "FAIL: no thread named irb140-loop seen"; exit 1; }
+[[ $rc -eq 0 ]] || { echo "FAIL: exit $rc"; exit 1; }
+if [[ ${#qos[@]} -gt 0 ]]; then
+  qos_after=$(od -An -td4 /dev/cpu_dma_latency | tr -d ' ')
+  echo "/dev/cpu_dma_latency: before $qos_before, during $qos_during, after $qos_after us"
+  [[ "$qos_during" == 0 ]] || { echo "FAIL: /dev/cpu_dma_latency was $qos_during during the run, not 0"; fail=1; }
+  [[ "$qos_after" == "$qos_before" ]] || { echo "FAIL: /dev/cpu_dma_latency $qos_after after the run, $qos_before before"; fail=1; }
+else
+  echo "NOTE: /dev/cpu_dma_latency not writable here (not root): the latency request is not checked"
+fi
+[[ $fail == 0 ]] || exit 1
+echo "PASS: loop on CPU $loop_cpu alone, the other threads off it"

@@ -3,8 +3,14 @@
  *
  * Lockstep (--lockstep): each SYNC advances the plant by exactly one control period with
  * the commands latched so far, then the six drives answer with feedback: deterministic and
- * as fast as the executive goes. Real time (default): the plant advances one period per
- * tick of its own clock at --rate; each SYNC is answered with the current state.
+ * as fast as the executive goes. Real time (default): wall time drives the physics, one period
+ * per period of CLOCK_MONOTONIC, with the periods' boundaries locked to the SYNC stream, as a
+ * drive in synchronous mode locks its control cycle to SYNC: a SYNC ends the period that ran
+ * up to it and is answered at once with the state at that instant (the period is integrated a
+ * quarter period ahead, with the commands latched during it; a SYNC earlier than that does it
+ * itself). Without SYNC (none yet, a lost one, a dead executive) the periods go on the same
+ * way with the last commands. A free-running clock instead would answer with a state up to one period old, at a
+ * phase set by chance at start (q̇·T ≈ 1 mm of TCP error at 1 m/s).
  * Watchdog: once SYNC has been seen, --watchdog periods without SYNC fault every drive
  * (EMCY 0x8130), which engages the brakes. In lockstep the periods are counted in wall time,
  * and never less than 250 ms.
@@ -58,6 +64,8 @@ typedef struct plant {
     int lcm_size;
     unsigned long long lcm_sent, lcm_failed;
     int synced;
+    int anchored;  /* real time: periods locked to the SYNC stream (sync_lock) */
+    double anchor; /* wall time of period 0 on the SYNC-locked grid, s */
     uint8_t counter;
     uint16_t reported[IRB140_MAX_DOF];
     double period;
@@ -253,6 +261,26 @@ static void advance(plant *p)
     report_faults(p);
 }
 
+/* Real time: the periods due by a SYNC at wall time `ts` (rounded: jitter up to half a period
+   either way), computed now; the anchor follows the SYNC's phase slowly (clock drift, a
+   restarted executive) and is set afresh when the SYNC stream starts or comes back. */
+static void sync_lock(plant *p, double ts)
+{
+    const double T = p->period;
+    if (!p->anchored) {
+        p->anchor = ts - (double)p->periods * T; /* this SYNC is a period boundary */
+        p->anchored = 1;
+    }
+    const double due = floor((ts - p->anchor) / T + 0.5);
+    const double phase_error = ts - p->anchor - due * T; /* in [-T/2, T/2) */
+    p->anchor += 0.05 * phase_error;
+    if (due - (double)p->periods > 1000.0) { /* a stall of the plant itself: start afresh */
+        p->anchor = ts - (double)p->periods * T;
+        return;
+    }
+    while ((double)p->periods < due) advance(p);
+}
+
 static void send_feedback(plant *p)
 {
     for (int i = 0; i < p->sim.model.dof; ++i) {
@@ -286,6 +314,7 @@ static void on_frame(plant *p, const irb140_can_frame *f)
         p->synced = 1;
         ++p->syncs;
         if (p->opt.lockstep) advance(p);
+        else sync_lock(p, now_s());
         send_feedback(p);
         return;
     }
@@ -313,7 +342,8 @@ static void watchdog_fire(plant *p)
     }
     plant_drives_update(&p->sim.drives);
     if (any) report_faults(p);
-    p->synced = 0; /* re-armed by the next SYNC */
+    p->synced = 0;   /* re-armed by the next SYNC */
+    p->anchored = 0; /* and the periods locked to it afresh */
 }
 
 static int run_bus(plant *p)
@@ -340,10 +370,17 @@ static int run_bus(plant *p)
             if (p->syncs != before) { last_sync = now_s(); periods_at_sync = p->periods; }
         }
         if (!p->opt.lockstep) {
+            /* locked to SYNC: each period is integrated a quarter period before the SYNC that ends
+               it (with the commands that came after the previous SYNC), so that the SYNC is
+               answered at once; without SYNC the periods go on the same way */
+            if (p->anchored) next_tick = p->anchor + ((double)p->periods + 0.75) * T;
             while (now_s() >= next_tick) {
                 advance(p);
-                next_tick += T;
-                if (now_s() - next_tick > 10 * T) next_tick = now_s() + T; /* overrun: resync */
+                next_tick = p->anchored ? p->anchor + ((double)p->periods + 0.75) * T : next_tick + T;
+                if (now_s() - next_tick > 10 * T) { /* overrun: start afresh */
+                    next_tick = now_s() + T;
+                    p->anchored = 0;
+                }
             }
             if (p->synced && p->periods - periods_at_sync > (unsigned long long)p->opt.watchdog)
                 watchdog_fire(p);

@@ -35,9 +35,11 @@ if(IRB140_BUILD_TESTS)
   add_test(NAME rt_thesis_pid_lockstep COMMAND ${sys} 47402 7902 1200 "--lockstep" -- --lockstep --controller pid)
   # Real time on a shared machine: run alone, ask for SCHED_FIFO (refused → a warning), and
   # allow the scheduler's pauses a few more cycles before the feedback watchdog trips.
-  add_test(NAME rt_thesis_ctc_realtime COMMAND ${sys} 47403 7903 5000 "--watchdog 500" -- --priority 80 --missing-limit 20)
+  # (the plant's periods are locked to SYNC: a real-time run is as exact as lockstep, 2.772 um,
+  # unless the machine stalls the loop)
+  add_test(NAME rt_thesis_ctc_realtime COMMAND ${sys} 47403 7903 50 "--watchdog 500" -- --priority 80 --missing-limit 20)
   # the same with the spin before each deadline (system_run.sh: no cycle starts before its deadline)
-  add_test(NAME rt_thesis_ctc_realtime_wake_early COMMAND ${sys} 47409 7909 5000 "--watchdog 500" -- --priority 80 --missing-limit 20 --wake-early 50)
+  add_test(NAME rt_thesis_ctc_realtime_wake_early COMMAND ${sys} 47409 7909 50 "--watchdog 500" -- --priority 80 --missing-limit 20 --wake-early 50)
   set_tests_properties(rt_thesis_ctc_realtime_wake_early PROPERTIES RUN_SERIAL TRUE TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS")
   set_tests_properties(rt_thesis_ctc_realtime PROPERTIES RUN_SERIAL TRUE)
   add_test(NAME rt_thesis_pid_realtime COMMAND ${sys} 47405 7905 5000 "--watchdog 500" -- --controller pid --priority 80 --missing-limit 20)
@@ -72,6 +74,10 @@ if(IRB140_BUILD_TESTS)
   add_test(NAME rt_wake_early_bound COMMAND irb140-rt --rate 1000 --wake-early 500 --priority 0)
   set_tests_properties(rt_wake_early_bound PROPERTIES
     PASS_REGULAR_EXPRESSION "--wake-early 500 us is half the period \\(1000 us\\) or more")
+  # The wake-up analysis of scripts/trace-wakeup.sh on a trace with a known answer.
+  add_test(NAME rt_trace_wakeup_analysis
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/trace_wakeup_test.sh ${PROJECT_SOURCE_DIR})
+  set_tests_properties(rt_trace_wakeup_analysis PROPERTIES PASS_REGULAR_EXPRESSION "PASS")
   # Bad options are refused with the option named.
   add_test(NAME rt_bad_option COMMAND irb140-rt --omega nan)
   set_tests_properties(rt_bad_option PROPERTIES PASS_REGULAR_EXPRESSION "--omega: 'nan' is not a number")

@@ -72,11 +72,16 @@ static void enter_fault(executive *ex, const char *reason)
 }
 
 /* Measured joint vectors of this cycle. */
+/* The state the controller sees. A drive whose feedback is missing this cycle has its last
+   state carried forward by its velocity: the stale position alone would read as a tracking
+   error of q̇·dt per missed cycle, and the controller would answer it with a kick of Kp·q̇·dt. */
 static void measured(const executive *ex, double *q, double *qd)
 {
     for (int i = 0; i < ex->model->dof; ++i) {
-        q[i] = ex->bus->joint[i].q;
-        qd[i] = ex->bus->joint[i].qd;
+        const drive_bus_joint *j = &ex->bus->joint[i];
+        q[i] = j->q;
+        qd[i] = j->qd;
+        if (j->ever && j->missing > 0) q[i] += j->qd * ex->dt * (double)j->missing;
     }
 }
 

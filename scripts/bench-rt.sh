@@ -313,13 +313,39 @@ fi
 echo
 
 # ---- identification ---------------------------------------------------------------------------
-echo "## Identification (60 s of 1 kHz data)"
+echo "## Identification, 60 s of 1 kHz data (\`irb140-ident synth\` of excitation.yaml with 6 periods, then \`identify\` ×$repeats)"
 echo
 if have "$ident"; then
-  echo "irb140-ident is built; its per-stage timing is not wired into this script yet:"
-  echo "run \`$ident --help\`."
+  sed 's/^    periods: 3$/    periods: 6/' "$top/trajectories/excitation.yaml" >"$tmp/excitation60.yaml"
+  echo "| profile | end to end [s], median (min–max) of $repeats | time per stage [s] (last run) |"
+  echo "|---|---|---|"
+  for prof in ideal realistic; do
+    dr=(-d "$drives" -p "$prof") ctl=()
+    if [[ $prof = realistic ]]; then
+      "$ident" prior "${dr[@]}" -o "$tmp/prior.yaml" >/dev/null 2>&1
+      ctl=(-m "$tmp/prior.yaml")
+    fi
+    if ! "$ident" synth -P "$tmp/excitation60.yaml" -o "$tmp/ex_$prof.lcm" "${dr[@]}" "${ctl[@]}" -c ctc --omega 100 \
+        >"$tmp/synth.txt" 2>&1; then
+      echo "| $prof | synth failed: $(head -1 "$tmp/synth.txt" | sed 's/|/\\|/g') | |"
+      continue
+    fi
+    ts=() stages=""
+    for ((k = 0; k < repeats; ++k)); do
+      line=$("$ident" identify "$tmp/ex_$prof.lcm" "${dr[@]}" "${ctl[@]}" 2>&1 | grep '^time per stage')
+      [[ -n "$line" ]] || continue
+      ts+=("$(sed 's/.*total //' <<<"$line")")
+      stages=$(sed 's/^time per stage \[s\]: //; s/; total.*//' <<<"$line")
+    done
+    if [[ ${#ts[@]} -gt 0 ]]; then
+      med=$(printf '%s\n' "${ts[@]}" | median); read -r mn mx < <(printf '%s\n' "${ts[@]}" | minmax)
+      echo "| $prof | $med ($mn–$mx) | $stages |"
+    else
+      echo "| $prof | identify printed no timing | |"
+    fi
+  done
 else
-  echo "not yet available (no tools/ident build)"
+  echo "irb140-ident not built (tools/ident needs Ceres): skipped"
 fi
 echo
 

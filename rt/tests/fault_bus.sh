@@ -64,7 +64,9 @@ if [[ "$expect" == ok ]]; then
   [[ "$(logval states)" == "INACTIVE>ACTIVE>INACTIVE" ]] || fail "lifecycle: $(logval states)"
   is "$(logval max_run_recovered)" "<" "$limit" || fail "a run of missing feedback reached the limit without a FAULT"
   err=$(sed -n 's/^max TCP position error over the program: \([0-9.]*\) um$/\1/p' "$work/rt.log")
-  is "$err" "<=" 5000 || fail "max TCP error $err um"
+  # missing feedback is carried forward by its velocity and the plant's periods are locked to
+  # SYNC: measured 0.6-9 um for these scenarios (a stale state used as is gave 400-830 um)
+  is "$err" "<=" 100 || fail "max TCP error $err um > 100 um"
 else
   [[ $rc -eq 3 ]] || fail "irb140-rt exited $rc, expected 3 (FAULT)"
   reason=$(logval fault_reason)

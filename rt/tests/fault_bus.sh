@@ -66,15 +66,7 @@ if [[ "$expect" == ok ]]; then
   err=$(sed -n 's/^max TCP position error over the program: \([0-9.]*\) um$/\1/p' "$work/rt.log")
   # missing feedback is carried forward by its velocity and the plant's periods are locked to
   # SYNC: measured 0.6-9 um for these scenarios (a stale state used as is gave 400-830 um)
-  # (a wake-up later than a quarter period, a stall of the machine, costs up to ~0.3 mm by
-  # itself: docs/plant.md; then only the old bound holds)
-  late_max=$(awk '/^wake-up latency/ {print $8; exit}' "$work/rt.log")
-  if awk -v w="${late_max:-0}" 'BEGIN { exit !(w >= 250) }'; then
-    echo "NOTE: the machine stalled the loop (a wake-up $late_max us late): TCP error bound 5 mm"
-    is "$err" "<=" 5000 || fail "max TCP error $err um > 5000 um"
-  else
-    is "$err" "<=" 100 || fail "max TCP error $err um > 100 um"
-  fi
+  is "$err" "<=" 100 || fail "max TCP error $err um > 100 um"
 else
   [[ $rc -eq 3 ]] || fail "irb140-rt exited $rc, expected 3 (FAULT)"
   reason=$(logval fault_reason)

@@ -3,14 +3,14 @@
 # process bookkeeping with cleanup on every exit, and small assertions.
 # Usage (sourced): . fault_lib.sh BUILD SOURCE BUS_PORT LCM_PORT
 set -u
-# A real-time run on a shared machine can be stopped by the machine itself (the loop's skipped
-# cycles say for how long): scripts that set FAULT_RETRY_ON_STALL get one retry, only then.
+# A real-time run on a shared machine can be stopped by the machine itself (stall.sh: the
+# executive's output says so): scripts that set FAULT_RETRY_ON_STALL get one retry, only then.
 if [[ -n "${FAULT_RETRY_ON_STALL:-}" && -z "${FAULT_CHILD:-}" ]]; then
   out=$(FAULT_CHILD=1 "$0" "$@" 2>&1); rc=$?
   echo "$out"
-  stalled=$(sed -n 's/.*cycles skipped \([0-9]*\).*/\1/p' <<<"$out" | sort -n | tail -1)
-  if [[ $rc -ne 0 && $rc -ne 77 && -n "$stalled" && "$stalled" -ge 10 ]]; then
-    echo "NOTE: the machine stalled the loop for $stalled cycles: one retry"
+  . "$(dirname "$0")/stall.sh"
+  if [[ $rc -ne 0 && $rc -ne 77 ]] && seen=$(machine_stalled "$out"); then
+    echo "NOTE: the machine stalled the loop ($seen): one retry"
     FAULT_CHILD=1 "$0" "$@"
     exit $?
   fi

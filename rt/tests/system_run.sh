@@ -46,16 +46,11 @@ run_once() {
   return 0
 }
 
+. "$(dirname "$0")/stall.sh"
 if ! run_once "$@"; then
-  # A real-time run on a shared machine can be stopped by the machine itself (the loop's
-  # skipped cycles say for how long). Only then is one retry fair; anything else fails.
-  # A wake-up later than a quarter period (250 us: these runs are 1 kHz) is one too: the SYNC then comes after the plant has
-  # integrated the next period (docs/plant.md), as a real drive would latch 0.75 T of motion.
-  stalled=$(sed -n 's/.*cycles skipped \([0-9]*\).*/\1/p' "$work/rt.log")
-  late_max=$(awk '/^wake-up latency/ {print $8; exit}' "$work/rt.log")
-  if [[ "$plant_args" != *--lockstep* ]] && { [[ -n "$stalled" && "$stalled" -ge 10 ]] ||
-       awk -v w="${late_max:-0}" 'BEGIN { exit !(w >= 250) }'; }; then
-    echo "NOTE: the machine stalled the loop ($stalled cycles skipped, latest wake-up ${late_max:-?} us after its deadline): one retry"
+  # a real-time run stopped by the machine itself gets one retry, only then (stall.sh)
+  if [[ "$plant_args" != *--lockstep* ]] && seen=$(machine_stalled "$(cat "$work/rt.log")"); then
+    echo "NOTE: the machine stalled the loop ($seen): one retry"
     run_once "$@" || exit 1
   else
     exit 1

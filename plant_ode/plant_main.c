@@ -9,8 +9,8 @@
  * up to it and is answered at once with the state at that instant (the period is integrated a
  * quarter period ahead, with the commands latched during it; a SYNC earlier than that does it
  * itself). Without SYNC (none yet, a lost one, a dead executive) the periods go on the same
- * way with the last commands. A free-running clock instead would answer with a state up to one period old, at a
- * phase set by chance at start (q̇·T ≈ 1 mm of TCP error at 1 m/s).
+ * way with the last commands. A free-running clock instead would answer with a state up to one
+ * period old, at a phase set by chance at start (q̇·T ≈ 1 mm of TCP error at 1 m/s).
  * Watchdog: once SYNC has been seen, --watchdog periods without SYNC fault every drive
  * (EMCY 0x8130), which engages the brakes. In lockstep the periods are counted in wall time,
  * and never less than 250 ms.
@@ -281,6 +281,14 @@ static void sync_lock(plant *p, double ts)
     while ((double)p->periods < due) advance(p);
 }
 
+/* Real time, locked: when the next period is integrated, a quarter period before the SYNC
+   that ends it (with the commands that came after the previous SYNC), so that the SYNC is
+   answered at once; without SYNC the periods go on the same way. */
+static double locked_tick(const plant *p)
+{
+    return p->anchor + ((double)p->periods + 0.75) * p->period;
+}
+
 static void send_feedback(plant *p)
 {
     for (int i = 0; i < p->sim.model.dof; ++i) {
@@ -370,13 +378,10 @@ static int run_bus(plant *p)
             if (p->syncs != before) { last_sync = now_s(); periods_at_sync = p->periods; }
         }
         if (!p->opt.lockstep) {
-            /* locked to SYNC: each period is integrated a quarter period before the SYNC that ends
-               it (with the commands that came after the previous SYNC), so that the SYNC is
-               answered at once; without SYNC the periods go on the same way */
-            if (p->anchored) next_tick = p->anchor + ((double)p->periods + 0.75) * T;
+            if (p->anchored) next_tick = locked_tick(p);
             while (now_s() >= next_tick) {
                 advance(p);
-                next_tick = p->anchored ? p->anchor + ((double)p->periods + 0.75) * T : next_tick + T;
+                next_tick = p->anchored ? locked_tick(p) : next_tick + T;
                 if (now_s() - next_tick > 10 * T) { /* overrun: start afresh */
                     next_tick = now_s() + T;
                     p->anchored = 0;

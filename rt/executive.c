@@ -71,8 +71,7 @@ static void enter_fault(executive *ex, const char *reason)
     ex->move_to_start = 0;
 }
 
-/* Measured joint vectors of this cycle. */
-/* The state the controller sees. A drive whose feedback is missing this cycle has its last
+/* The state the controller sees this cycle. A drive whose feedback is missing this cycle has its last
    state carried forward by its velocity: the stale position alone would read as a tracking
    error of q̇·dt per missed cycle, and the controller would answer it with a kick of Kp·q̇·dt. */
 static void measured(const executive *ex, double *q, double *qd)

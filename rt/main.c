@@ -282,8 +282,8 @@ int main(int argc, char **argv)
 {
     options o;
     if (parse_options(argc, argv, &o)) return 2;
-    /* this thread (LCM, statistics) and every thread started from now on (LCM's, the loop) keep off the loop's CPU; the loop thread
-       inherits the mask and then pins itself */
+    /* this thread (LCM, statistics) and every thread started from now on keep off the loop's
+       CPU; the loop thread inherits the mask and then pins itself */
     const int off = rt_keep_off_cpu(o.cpu);
     if (off < 0)
         fprintf(stderr, "warning: sched_setaffinity(all CPUs but %d) refused: %s; the LCM thread may share the loop's CPU\n",

@@ -189,7 +189,6 @@ else
       record_rt "$tmp/rt_$rate.txt" "$rate" alone "$c999"
       if [[ "$early" != 0 ]]; then
         # compared with the cyclictest run of the same round
-        cp "$tmp/S_${rate}_alone_cyclictest" "$tmp/S_${rate}_early_cyclictest"
         run_executive "$rate" "$tmp/rte_$rate.txt" /dev/null /dev/null --wake-early "$early"
         record_rt "$tmp/rte_$rate.txt" "$rate" early "$c999"
       fi

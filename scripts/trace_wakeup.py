@@ -89,8 +89,8 @@ def main():
         print(f'{label:<22}{percentile(v, .5):8.1f}{percentile(v, .99):8.1f}{percentile(v, .999):8.1f}{max(v):9.1f}')
     v = [c[0] + c[1] for c in cycles]
     print(f'{"sum":<22}{percentile(v, .5):8.1f}{percentile(v, .99):8.1f}{percentile(v, .999):8.1f}{max(v):9.1f}')
-    worst = sorted(cycles, key=lambda c: -(c[0] + c[1]))[:a.worst]
-    tail = sorted(cycles, key=lambda c: -(c[0] + c[1]))[:max(1, len(cycles) // 1000)]
+    ranked = sorted(cycles, key=lambda c: -(c[0] + c[1]))
+    worst, tail = ranked[:a.worst], ranked[:max(1, len(cycles) // 1000)]
     idle = sum(1 for c in tail if c[3].startswith('swapper'))
     late = sum(1 for c in tail if c[0] >= c[1])
     print(f'worst 0.1 % ({len(tail)} cycles): interrupt lateness the larger part in {late}, '

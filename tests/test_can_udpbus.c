@@ -8,6 +8,7 @@
 #include <errno.h>
 #include <signal.h>
 #include <string.h>
+#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -18,6 +19,12 @@
 #define SPEC(port) "udp://239.255.40.1:" #port
 #define ECHO_OFFSET 0x400u /* the echo child answers id with id ^ ECHO_OFFSET */
 #define STOP_ID 0x7FFu
+/*
+ * Receive buffer of every handle here. With IP_MULTICAST_LOOP a handle queues its own frames
+ * too, so a burst of N frames echoed back takes 2N datagrams of the sender's queue and of the
+ * echo child's; the system default (rmem_default 212992 B) holds about 256.
+ */
+#define TEST_RCVBUF (1 << 20)
 
 static int64_t now_realtime_ns(void)
 {
@@ -36,11 +43,17 @@ static irb140_can_frame make(uint32_t id, int len, uint8_t seed)
     return f;
 }
 
-/* Child: open the bus, apply filters, say hello (0x7FD), echo every frame until STOP_ID. */
-static void echo_child(const char *spec, const irb140_can_filter *filters, int nfilters)
+/*
+ * Child: open the bus, apply filters, say hello (0x7FD), echo every frame until STOP_ID.
+ * It dies with its parent (a failed assertion leaves no echo child behind on the port) and
+ * never answers an answer (two echo children on one port would otherwise bounce forever).
+ */
+static void echo_child(const char *spec, const irb140_can_filter *filters, int nfilters,
+                       pid_t parent)
 {
+    if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent) _exit(9);
     irb140_can_bus *bus;
-    irb140_can_options o = {.fd_frames = 1};
+    irb140_can_options o = {.fd_frames = 1, .rcvbuf_bytes = TEST_RCVBUF};
     if (irb140_can_open(&bus, spec, &o)) _exit(10);
     if (nfilters >= 0 && irb140_can_set_filters(bus, filters, nfilters)) _exit(11);
     irb140_can_frame hello = make(0x7FD, 0, 0), f;
@@ -59,6 +72,7 @@ static void echo_child(const char *spec, const irb140_can_filter *filters, int n
         if (f.id == STOP_ID) _exit(0);
     echo:
         if (f.id == 0x7FC) continue;
+        if (!(f.id & (IRB140_CAN_EFF_FLAG | IRB140_CAN_ERR_FLAG)) && (f.id & ECHO_OFFSET)) continue;
         f.id ^= ECHO_OFFSET;
         f.flags &= IRB140_CAN_FLAG_FD | IRB140_CAN_FLAG_BRS;
         if (irb140_can_send(bus, &f)) _exit(15);
@@ -69,10 +83,11 @@ static void echo_child(const char *spec, const irb140_can_filter *filters, int n
 static pid_t start_echo(irb140_can_bus *bus, const char *spec, const irb140_can_filter *filters,
                         int nfilters)
 {
+    const pid_t parent = getpid();
     pid_t pid = fork();
     assert_true(pid >= 0);
     if (pid == 0) {
-        echo_child(spec, filters, nfilters);
+        echo_child(spec, filters, nfilters, parent);
         _exit(20);
     }
     irb140_can_frame f;
@@ -169,7 +184,8 @@ static void test_burst_ordering_batch(void **state)
 {
     (void)state;
     irb140_can_bus *bus;
-    assert_int_equal(irb140_can_open(&bus, SPEC(47203), NULL), 0);
+    const irb140_can_options o = {.rcvbuf_bytes = TEST_RCVBUF};
+    assert_int_equal(irb140_can_open(&bus, SPEC(47203), &o), 0);
     pid_t pid = start_echo(bus, SPEC(47203), NULL, -1);
     enum { N = 200 };
     for (int k = 0; k < N; ++k) {
@@ -186,11 +202,21 @@ static void test_burst_ordering_batch(void **state)
         ++batches;
         for (int i = 0; i < n; ++i, ++next) {
             assert_int_equal(fr[i].id, 0x010 ^ ECHO_OFFSET);
-            assert_int_equal(fr[i].data[0] | fr[i].data[1] << 8, next);
+            const int seq = fr[i].data[0] | fr[i].data[1] << 8;
+            if (seq != next) {
+                irb140_can_stats s;
+                irb140_can_get_stats(bus, &s);
+                fail_msg("burst frame %d arrived where %d was due: %d lost or reordered "
+                         "(this handle's kernel drops so far: %llu)",
+                         seq, next, seq - next, (unsigned long long)s.rx_dropped);
+            }
         }
     }
     assert_true(batches <= N);
     stop_echo(bus, pid);
+    irb140_can_stats s;
+    irb140_can_get_stats(bus, &s);
+    assert_int_equal(s.rx_dropped, 0);
     irb140_can_close(bus);
 }
 

@@ -54,8 +54,11 @@ try:
     if found != int(n_types):
         failures.append(f"lcm-spy found {found} LCM types, expected {n_types}")
     time.sleep(1.0)
-    subprocess.run(["nice", "-n", "5", short_run, build, models, bus_port, lcm_port, "--", "--telemetry-every", "10"],
-                   check=True, timeout=120)
+    try:
+        subprocess.run(["nice", "-n", "5", short_run, build, models, bus_port, lcm_port, "--",
+                        "--telemetry-every", "10"], check=True, timeout=120)
+    except (subprocess.CalledProcessError, subprocess.TimeoutExpired) as e:
+        failures.append(f"the short run that feeds lcm-spy failed: {e}")
     time.sleep(1.5)
     if gui.poll() is not None:
         failures.append(f"lcm-spy exited ({gui.returncode}) during the run")

@@ -2,10 +2,7 @@
 # With --cpu N the executive's loop thread runs on CPU N alone and its other threads keep off
 # it; with --cpu-latency 0 it holds /dev/cpu_dma_latency at 0 while it runs and lets go at exit.
 # Usage: cpu_placement.sh BUILD SOURCE BUS_PORT LCM_PORT   (exit 77 = skipped: fewer than 2 CPUs)
-set -u
-build=$1 source=$2
-bus="udp://239.255.40.1:$3"
-lcm="udpm://239.255.76.67:$4?ttl=0"
+. "$(dirname "$0")/fault_lib.sh" "$@"
 allowed=$(taskset -pc $$ | sed 's/.*: //')
 ncpu=$(nproc)
 [[ $ncpu -ge 2 ]] || { echo "SKIP: $ncpu CPU(s) allowed ($allowed): nothing to keep off"; exit 77; }
@@ -17,17 +14,9 @@ if [[ -w /dev/cpu_dma_latency ]]; then
   qos=(--cpu-latency 0)
   qos_before=$(od -An -td4 /dev/cpu_dma_latency | tr -d ' ')
 fi
-work=$(mktemp -d)
-pids=()
-trap 'for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; wait "$p" 2>/dev/null; done; rm -rf "$work"' EXIT
-"$build/plant_ode/irb140-plant" --bus "$bus" --lockstep -m "$source/models/irb140.yaml" \
-  -d "$source/models/irb140-drives.yaml" >/dev/null 2>&1 &
-pids+=($!)
-sleep 0.3
-"$build/rt/irb140-rt" --bus "$bus" --lcm "$lcm" --lockstep --priority 0 --start --exit-when-done -q \
-  --cpu "$loop_cpu" "${qos[@]}" >"$work/rt.log" 2>&1 &
-rt=$!
-pids+=($rt)
+start_plant plant --lockstep
+start_rt "$bus" --lockstep --priority 0 --start --exit-when-done --cpu "$loop_cpu" "${qos[@]}"
+rt=$rt_pid
 fail=0 seen=0 qos_during=""
 for _ in $(seq 200); do
   loop_task=""

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Shared by the fault-injection scripts (rt/tests/faults.cmake): private bus and LCM ports,
-# process bookkeeping with cleanup on every exit, and small assertions.
+# Shared by the fault-injection scripts (rt/tests/faults.cmake) and the executive's other
+# process-level tests: private bus and LCM ports, plant and executive start, process
+# bookkeeping with cleanup on every exit, and small assertions.
 # Usage (sourced): . fault_lib.sh BUILD SOURCE BUS_PORT LCM_PORT
 set -u
 # A real-time run on a shared machine can be stopped by the machine itself (stall.sh: the

@@ -75,6 +75,8 @@ static int convert(struct irb140_can_bus *bus, int k, int n, irb140_can_frame *f
                                                     : irb140_can_socketcan_convert(bus, k, n, f);
     if (rc == IRB140_OK) {
         irb140_can_rx_ancillary(bus, k, f);
+        if (bus->backend == IRB140_CAN_BACKEND_UDP && irb140_can_inject_filter(bus, f) != IRB140_OK)
+            return IRB140_E_AGAIN;
         ++bus->stats.rx_frames;
         if (f->id & IRB140_CAN_ERR_FLAG) ++bus->stats.rx_errors;
     } else if (rc == IRB140_E_PARSE) {
@@ -112,10 +114,16 @@ static int64_t deadline_of(long timeout_us)
     return timeout_us < 0 ? -1 : mono_ns() + (int64_t)timeout_us * 1000;
 }
 
-/* Nothing there: E_AGAIN when not waiting, else wait. */
+/* Nothing there: E_AGAIN when not waiting, else wait until readable, the deadline or the
+   next held frame's due time (fault injection), whichever comes first. */
 static int nothing_yet(struct irb140_can_bus *bus, long timeout_us, int64_t deadline)
 {
     if (timeout_us == 0) return IRB140_E_AGAIN;
+    const int64_t due = irb140_can_inject_next_due(bus);
+    if (due >= 0 && (deadline < 0 || due < deadline)) {
+        int rc = wait_readable(bus->fd, due);
+        return rc == IRB140_E_TIMEOUT ? IRB140_OK : rc; /* a held frame is due: go and release it */
+    }
     return wait_readable(bus->fd, deadline);
 }
 
@@ -124,6 +132,7 @@ int irb140_can_receive(irb140_can_bus *bus, irb140_can_frame *frame, long timeou
     if (!bus || !frame) return IRB140_E_INVAL;
     const int64_t deadline = timeout_us > 0 ? deadline_of(timeout_us) : -1;
     for (;;) {
+        if (irb140_can_inject_release(bus, frame, 1) == 1) return IRB140_OK;
         rearm(bus, 0);
         ssize_t n = recvmsg(bus->fd, &bus->msgs[0].msg_hdr, MSG_DONTWAIT);
         if (n < 0) {
@@ -142,6 +151,8 @@ int irb140_can_receive_batch(irb140_can_bus *bus, irb140_can_frame *frames, int 
     if (!bus || !frames || max < 1 || max > IRB140_CAN_MAX_BATCH) return IRB140_E_INVAL;
     const int64_t deadline = timeout_us > 0 ? deadline_of(timeout_us) : -1;
     for (;;) {
+        const int released = irb140_can_inject_release(bus, frames, max);
+        if (released > 0) return released;
         for (int k = 0; k < max; ++k) rearm(bus, k);
         int n = recvmmsg(bus->fd, bus->msgs, (unsigned)max, MSG_DONTWAIT, NULL);
         if (n < 0) {

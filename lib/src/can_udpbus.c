@@ -40,62 +40,6 @@ static uint32_t get_u32(const unsigned char *p)
     return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
 }
 
-/*
- * Fault injection on receive (tests only; docs/can-bus.md): the query of
- * "udp://G:P?drop=P&dup=P&delay=P&delay_us=N&seed=S". Every received frame that passed the
- * filters draws from a xorshift64* generator seeded with S: dropped with probability drop,
- * else held back (delayed) with probability delay for at least delay_us, else delivered and,
- * with probability dup, delivered once more later. Deterministic for a seed and an order of
- * datagrams. Unknown keys and values out of range are IRB140_E_INVAL.
- */
-static int parse_probability(const char *v, double *out)
-{
-    char *end;
-    double x = strtod(v, &end);
-    if (end == v || (*end && *end != '&') || !(x >= 0.0 && x <= 1.0)) return IRB140_E_INVAL;
-    *out = x;
-    return IRB140_OK;
-}
-
-static int parse_inject(const char *q, struct irb140_can_bus *bus)
-{
-    double drop = 0, dup = 0, delay = 0;
-    long delay_us = 2000;
-    unsigned long long seed = 1;
-    while (*q) {
-        const char *eq = strchr(q, '=');
-        if (!eq) return IRB140_E_INVAL;
-        const size_t klen = (size_t)(eq - q);
-        const char *v = eq + 1;
-        char *end;
-        int rc = IRB140_OK;
-        if (klen == 4 && !strncmp(q, "drop", 4)) rc = parse_probability(v, &drop);
-        else if (klen == 3 && !strncmp(q, "dup", 3)) rc = parse_probability(v, &dup);
-        else if (klen == 5 && !strncmp(q, "delay", 5)) rc = parse_probability(v, &delay);
-        else if (klen == 8 && !strncmp(q, "delay_us", 8)) {
-            delay_us = strtol(v, &end, 10);
-            if (end == v || (*end && *end != '&') || delay_us < 0 || delay_us > 10000000) rc = IRB140_E_INVAL;
-        } else if (klen == 4 && !strncmp(q, "seed", 4)) {
-            seed = strtoull(v, &end, 10);
-            if (end == v || (*end && *end != '&')) rc = IRB140_E_INVAL;
-        } else {
-            rc = IRB140_E_INVAL;
-        }
-        if (rc) return rc;
-        const char *amp = strchr(v, '&');
-        if (!amp) break;
-        q = amp + 1;
-    }
-    bus->inject.on = drop > 0 || dup > 0 || delay > 0;
-    bus->inject.drop = drop;
-    bus->inject.dup = dup;
-    bus->inject.delay = delay;
-    bus->inject.delay_us = delay_us;
-    bus->inject.rng = (uint64_t)seed * 0x9E3779B97F4A7C15ull + 0x2545F4914F6CDD1Dull;
-    if (!bus->inject.rng) bus->inject.rng = 1;
-    return IRB140_OK;
-}
-
 /* "udp" or "udp://A.B.C.D:PORT" with a multicast group, optionally "?fault-injection". */
 static int parse_spec(const char *spec, struct sockaddr_in *sa, struct irb140_can_bus *bus)
 {
@@ -108,7 +52,7 @@ static int parse_spec(const char *spec, struct sockaddr_in *sa, struct irb140_ca
     memcpy(base, spec, blen);
     base[blen] = '\0';
     if (query) {
-        int rc = parse_inject(query + 1, bus);
+        int rc = irb140_can_inject_parse(&bus->inject, query + 1);
         if (rc) return rc;
     }
     char host[32];
@@ -226,79 +170,8 @@ static int convert_datagram(struct irb140_can_bus *bus, int k, int n, irb140_can
     return IRB140_OK;
 }
 
-/* ---- fault injection ---------------------------------------------------------------- */
-
-static double inject_uniform(struct irb140_can_bus *bus)
-{
-    uint64_t x = bus->inject.rng;
-    x ^= x >> 12;
-    x ^= x << 25;
-    x ^= x >> 27;
-    bus->inject.rng = x;
-    return (double)((x * 0x2545F4914F6CDD1Dull) >> 11) * (1.0 / 9007199254740992.0);
-}
-
-static int64_t inject_now_ns(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000000000 + ts.tv_nsec;
-}
-
-static void inject_hold(struct irb140_can_bus *bus, const irb140_can_frame *f, int64_t due)
-{
-    const int cap = (int)(sizeof bus->inject.held / sizeof bus->inject.held[0]);
-    if (bus->inject.count == cap) { /* full: the oldest is lost, as in an overflowing queue */
-        bus->inject.head = (bus->inject.head + 1) % cap;
-        bus->inject.count--;
-        ++bus->inject.dropped;
-    }
-    const int slot = (bus->inject.head + bus->inject.count) % cap;
-    bus->inject.held[slot] = *f;
-    bus->inject.due_ns[slot] = due;
-    bus->inject.count++;
-}
-
-/* The oldest held frame if its time has come. */
-static int inject_release(struct irb140_can_bus *bus, irb140_can_frame *f)
-{
-    const int cap = (int)(sizeof bus->inject.held / sizeof bus->inject.held[0]);
-    if (!bus->inject.count || bus->inject.due_ns[bus->inject.head] > inject_now_ns()) return 0;
-    *f = bus->inject.held[bus->inject.head];
-    bus->inject.head = (bus->inject.head + 1) % cap;
-    bus->inject.count--;
-    return 1;
-}
-
-/*
- * Held frames are released only by a datagram that yields no frame of its own (the handle's
- * own frames, filtered ones, dropped or delayed ones): there is no timer, and a frame that
- * arrives is never held up behind an injected one. A delayed frame therefore comes with the
- * first such datagram after its delay, a duplicate with the first one after the original.
- * (An executive receives its own SYNC and COMMAND frames, 7 per cycle, so for it a delayed
- * or duplicated FEEDBACK frame turns up in a later cycle: late.)
- */
+/* A datagram as a frame (fault injection comes after, in the receive path). */
 int irb140_can_udp_convert(struct irb140_can_bus *bus, int k, int n, irb140_can_frame *f)
 {
-    int rc = convert_datagram(bus, k, n, f);
-    if (!bus->inject.on) return rc;
-    if (rc == IRB140_OK) {
-        const double u = inject_uniform(bus);
-        if (u < bus->inject.drop) {
-            ++bus->inject.dropped;
-            rc = IRB140_E_AGAIN;
-        } else if (u < bus->inject.drop + bus->inject.delay) {
-            ++bus->inject.delayed;
-            inject_hold(bus, f, inject_now_ns() + (int64_t)bus->inject.delay_us * 1000);
-            rc = IRB140_E_AGAIN;
-        } else {
-            if (inject_uniform(bus) < bus->inject.dup) {
-                ++bus->inject.duplicated;
-                inject_hold(bus, f, 0);
-            }
-            return IRB140_OK;
-        }
-    }
-    if (rc == IRB140_E_PARSE) return rc;
-    return inject_release(bus, f) ? IRB140_OK : rc;
+    return convert_datagram(bus, k, n, f);
 }

@@ -116,6 +116,10 @@ typedef struct irb140_can_stats {
     uint64_t rx_filtered;   /**< user-space bus: datagrams rejected by filters or own id */
     uint64_t rx_malformed;  /**< reads of the wrong size (MTU) or a bad datagram header  */
     uint64_t rx_errors;     /**< error frames delivered                                 */
+    /* user-space bus fault injection (docs/can-bus.md); 0 without it */
+    uint64_t inject_dropped;    /**< frames the injection lost (a full hold queue included) */
+    uint64_t inject_delayed;    /**< frames it held back for delay_us                       */
+    uint64_t inject_duplicated; /**< frames it delivered twice                              */
 } irb140_can_stats;
 
 /** Opaque bus handle. */
@@ -181,6 +185,14 @@ int irb140_can_set_filters(irb140_can_bus *bus, const irb140_can_filter *filters
 
 /** Deliver error frames of these classes (IRB140_CAN_ERR_*; 0 = none). */
 int irb140_can_set_error_mask(irb140_can_bus *bus, uint32_t mask);
+
+/**
+ * User-space bus fault injection: from this call on, the clock on which held frames fall
+ * due is `t_ns` of simulated time, as the program sets it, instead of CLOCK_MONOTONIC
+ * (lockstep simulation: the same delays land in the same cycles on any machine). Call it
+ * again to advance. IRB140_E_INVAL on SocketCAN.
+ */
+int irb140_can_set_injection_time(irb140_can_bus *bus, int64_t t_ns);
 
 /** Copy the counters (rx_dropped is updated on every receive). */
 void irb140_can_get_stats(const irb140_can_bus *bus, irb140_can_stats *stats);

@@ -8,14 +8,19 @@
 #   3. irb140-ident identify -> identified.yaml, ident.txt, ident.csv (scored against the truth)
 #   4. validation trajectory (a second, different one), same controller -> validate.txt: torque
 #      prediction, identified vs nominal, and the raw error against the injected current noise
-#   5. closing the loop: the thesis trajectory, CTC omega = 100, (a) nominal thesis model,
-#      (b) identified model -> closing-the-loop.md (max / RMS TCP error; (b) must be >= 5x lower)
+#   5. closing the loop: the thesis trajectory, CTC omega = 100, with four controller models:
+#      (a) the nominal thesis model, (b) the datasheet prior of step 1, (c) the identified model,
+#      (d) the plant's true model (rigid bodies + every drive term; known only in simulation)
+#      -> closing-the-loop.md (max / RMS TCP error). Target: what identification adds beyond the
+#      datasheet prior, max TCP error (c) <= (b) and (c) <= 1.05 x (d). (a) is shown for scale only:
+#      the prior alone is already far better than the nominal model.
 # Usage: scripts/identify.sh [--short] [--port-base P] [BUILD_DIR] [OUT_DIR]
-#   defaults: build, BUILD_DIR/identify; --short: trajectories/excitation-short.yaml (20 s) and
-#   no reference rows (for the ctest)
+#   defaults: build, BUILD_DIR/identify; --short: trajectories/excitation-short.yaml (20 s,
+#   for the ctest)
 #   --port-base P: bus ports P+1..P+6 (udp://239.255.40.1), LCM ports 8100+(P-47600)+1..6;
 #   P in 47600, 47610, ..., 47690 (default 47600), so that concurrent runs never share a bus.
-# Exit status: 0 when every step ran and the closing-the-loop target was met.
+# Exit status: 0 when every step ran, the validation met its noise-floor gate (1.2x) and the
+# closing-the-loop target was met; 1 otherwise.
 set -eu
 SHORT=0
 PORT_BASE=47600
@@ -23,7 +28,7 @@ while [ $# -gt 0 ]; do
     case $1 in
     --short) SHORT=1; shift ;;
     --port-base) PORT_BASE=$2; shift 2 ;;
-    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,26p' "$0"; exit 0 ;;
     -*) echo "identify.sh: unknown option $1" >&2; exit 2 ;;
     *) break ;;
     esac
@@ -84,38 +89,50 @@ echo "== excitation ($EXCITATION; CTC omega = 100, nominal model + armature)"
 run excitation 1 $EXCITATION --controller ctc --omega 100 --model "$OUT/controller-prior.yaml"
 echo "== identification"
 $ID identify "$OUT/excitation.lcm" $D -m "$OUT/controller-prior.yaml" -o "$OUT/identified.yaml" \
-    --report "$OUT/ident.txt" --csv "$OUT/ident.csv" $TRUTH > "$OUT/identify.out.txt"
+    --report "$OUT/ident.txt" --csv "$OUT/ident.csv" $TRUTH > "$OUT/identify.out.txt" 2>&1 || {
+    tail -n 20 "$OUT/identify.out.txt" >&2
+    echo "identify.sh: identification failed" >&2
+    exit 1
+}
 grep -E "^irb140-ident:|^base parameters:|^WLS|^Ceres|^largest|^time per stage" "$OUT/identify.out.txt"
 echo "== validation (trajectories/validation.yaml, same controller)"
 run validation 2 trajectories/validation.yaml --controller ctc --omega 100 --model "$OUT/controller-prior.yaml"
+# (no pipe into tee: /bin/sh has no pipefail, the pipeline's status would be tee's)
+status=0
 $ID validate "$OUT/validation.lcm" --model "$OUT/identified.yaml" $D \
-    --noise-drives models/irb140-drives.yaml --noise-profile realistic --max-noise-ratio 1.2 | tee "$OUT/validate.txt"
-echo "== closing the loop: thesis trajectory, CTC omega = 100"
-run ctc-nominal 3 trajectories/thesis.yaml --controller ctc --omega 100
-run ctc-identified 4 trajectories/thesis.yaml --controller ctc --omega 100 --model "$OUT/identified.yaml"
-if [ $SHORT = 0 ]; then
-    # references (not part of the target): what the datasheet armature alone gives, and the
-    # plant's true model (rigid bodies + every drive term; known only in simulation)
-    $ID prior $D --friction -o "$OUT/plant-true-model.yaml" > /dev/null
-    run ctc-prior 5 trajectories/thesis.yaml --controller ctc --omega 100 --model "$OUT/controller-prior.yaml"
-    run ctc-true 6 trajectories/thesis.yaml --controller ctc --omega 100 --model "$OUT/plant-true-model.yaml"
+    --noise-drives models/irb140-drives.yaml --noise-profile realistic --max-noise-ratio 1.2 \
+    > "$OUT/validate.txt" 2>&1 || status=$?
+cat "$OUT/validate.txt"
+if [ $status != 0 ]; then
+    echo "identify.sh: validation failed (status $status): the identified model's torque prediction is not within 1.2x the noise floor" >&2
+    exit 1
 fi
-set -- $(tcp ctc-nominal) $(tcp ctc-identified)
+echo "== closing the loop: thesis trajectory, CTC omega = 100"
+$ID prior $D --friction -o "$OUT/plant-true-model.yaml" > /dev/null
+run ctc-nominal 3 trajectories/thesis.yaml --controller ctc --omega 100
+run ctc-prior 5 trajectories/thesis.yaml --controller ctc --omega 100 --model "$OUT/controller-prior.yaml"
+run ctc-identified 4 trajectories/thesis.yaml --controller ctc --omega 100 --model "$OUT/identified.yaml"
+run ctc-true 6 trajectories/thesis.yaml --controller ctc --omega 100 --model "$OUT/plant-true-model.yaml"
+set -- $(tcp ctc-nominal) $(tcp ctc-prior) $(tcp ctc-identified) $(tcp ctc-true)
+[ $# = 8 ] || { echo "identify.sh: no TCP error summary in a closing-the-loop run" >&2; exit 1; }
 {
     echo "| controller model (CTC omega = 100, realistic plant) | max TCP error [um] | RMS TCP error [um] |"
     echo "|---|---|---|"
     echo "| (a) nominal thesis model | $1 | $2 |"
-    echo "| (b) identified model | $3 | $4 |"
-    if [ $SHORT = 0 ]; then
-        echo "| reference: nominal + datasheet armature (the excitation's controller) | $(tcp ctc-prior | sed 's/ / | /') |"
-        echo "| reference: the plant's true model (simulation only) | $(tcp ctc-true | sed 's/ / | /') |"
-    fi
-    awk -v a="$1" -v b="$3" -v c="$2" -v d="$4" \
-        'BEGIN { printf "\nmax error ratio (a)/(b) = %.1f, RMS ratio %.1f (target: max ratio >= 5)\n", a / b, c / d }'
+    echo "| (b) nominal + datasheet armature (the prior; the excitation's controller) | $3 | $4 |"
+    echo "| (c) identified model | $5 | $6 |"
+    echo "| (d) the plant's true model (simulation only) | $7 | $8 |"
+    awk -v a="$1" -v b="$3" -v c="$5" -v d="$7" 'BEGIN {
+        printf "\nmax error: (a)/(c) = %.1f (for scale), (b)/(c) = %.3f (target >= 1), (c)/(d) = %.3f (target <= 1.05)\n",
+               a / c, b / c, c / d }'
 } > "$OUT/closing-the-loop.md"
 cat "$OUT/closing-the-loop.md"
-awk -v a="$1" -v b="$3" 'BEGIN { exit !(a >= 5 * b) }' || {
-    echo "identify.sh: closing the loop: the identified model is not 5x better" >&2
+awk -v b="$3" -v c="$5" 'BEGIN { exit !(c <= b) }' || {
+    echo "identify.sh: closing the loop: the identified model ($5 um) is worse than the datasheet prior ($3 um)" >&2
+    exit 1
+}
+awk -v c="$5" -v d="$7" 'BEGIN { exit !(c <= 1.05 * d) }' || {
+    echo "identify.sh: closing the loop: the identified model ($5 um) is more than 1.05x the true model ($7 um)" >&2
     exit 1
 }
 echo "identify.sh: done; outputs in $OUT"

@@ -31,12 +31,17 @@ if(IRB140_BUILD_TESTS)
   add_test(NAME ident.recovery-ideal COMMAND sh -c "rm -f \"$2\" && \"$1\" identify \"$3\" --truth-model \"$4\" --max-base-error 0.5 -o \"$2\" --csv \"$2.csv\" && test -s \"$2\""
            sh ${_id} ${_w}/ideal-identified.yaml ${_w}/ideal.lcm ${_m}/irb140.yaml)
   set_tests_properties(ident.recovery-ideal PROPERTIES FIXTURES_REQUIRED ident_ideal PASS_REGULAR_EXPRESSION "time per stage")
-  # the identified model reproduces the torques of a second trajectory
+  # the identified model reproduces the torques of a second trajectory: mean relative error of
+  # the filtered torque prediction <= 0.5 %. The bound: the torque is linear in the base
+  # parameters (tau = Y beta) and ident.recovery-ideal holds every base parameter within 0.5 %
+  # of the truth, so the prediction error is at most 0.5 % of sum |Y_b beta_b|, which is the
+  # RMS torque unless contributions cancel; the data are noise-free but for encoder
+  # quantisation. A correct run gives 0.000 %. (The exit status is the check: no pass regex.)
   add_test(NAME ident.synth-validation COMMAND irb140-ident synth -P ${_t}/validation.yaml -o ${_w}/ideal-val.lcm --seed 5)
   set_tests_properties(ident.synth-validation PROPERTIES FIXTURES_SETUP ident_val)
-  add_test(NAME ident.validate-ideal COMMAND irb140-ident validate ${_w}/ideal-val.lcm --model ${_w}/ideal-identified.yaml)
-  set_tests_properties(ident.validate-ideal PROPERTIES FIXTURES_REQUIRED "ident_ideal;ident_val" DEPENDS ident.recovery-ideal
-                       PASS_REGULAR_EXPRESSION "mean relative error")
+  add_test(NAME ident.validate-ideal COMMAND irb140-ident validate ${_w}/ideal-val.lcm --model ${_w}/ideal-identified.yaml
+           --max-mean-error 0.5)
+  set_tests_properties(ident.validate-ideal PROPERTIES FIXTURES_REQUIRED "ident_ideal;ident_val" DEPENDS ident.recovery-ideal)
   # bad input: each is an error naming the problem, and no model file is written
   function(ident_bad name regex)
     string(REPLACE ";" " " faults "${ARGN}")
@@ -79,17 +84,47 @@ if(IRB140_BUILD_TESTS)
   add_test(NAME ident.noise-floor-realistic
            COMMAND irb140-ident validate ${_w}/realistic-val.lcm --model ${_w}/realistic-identified.yaml ${_dr}
                    --noise-drives ${_m}/irb140-drives.yaml --noise-profile realistic --max-noise-ratio 1.2)
-  set_tests_properties(ident.noise-floor-realistic PROPERTIES FIXTURES_REQUIRED "ident_realistic;ident_realistic_model"
-                       PASS_REGULAR_EXPRESSION "mean relative error")
+  # (the exit status is the check: the ratio is tested after the table is printed)
+  set_tests_properties(ident.noise-floor-realistic PROPERTIES FIXTURES_REQUIRED "ident_realistic;ident_realistic_model")
+  # an option that does not apply to the command, or that needs another one, is refused with
+  # a message naming the option, the command and why (never ignored)
+  function(ident_refused name regex)
+    add_test(NAME ident.refuse-${name} COMMAND irb140-ident ${ARGN})
+    set_tests_properties(ident.refuse-${name} PROPERTIES WILL_FAIL TRUE)
+    add_test(NAME ident.refuse-${name}-message COMMAND sh -c "\"$0\" \"$@\" && exit 1; exit 0" $<TARGET_FILE:irb140-ident> ${ARGN})
+    set_tests_properties(ident.refuse-${name}-message PROPERTIES PASS_REGULAR_EXPRESSION "${regex}"
+                         FAIL_REGULAR_EXPRESSION "time per stage|mean relative error|armature|samples")
+  endfunction()
+  ident_refused(base-error-without-truth
+    "--max-base-error needs --truth-model \\(identify command\\): the base parameters are scored against the truth model only"
+    identify ${_w}/ideal.lcm --max-base-error 0.5)
+  ident_refused(noise-ratio-without-noise
+    "--max-noise-ratio needs --noise-drives \\(validate command\\): the noise floor is computed from the noise drive file only"
+    validate ${_w}/ideal-val.lcm --model ${_m}/irb140.yaml --max-noise-ratio 1.2)
+  ident_refused(noise-ratio-on-identify
+    "--max-noise-ratio does not apply to the identify command: it sets validate's gate against the noise floor \\(validate only\\)"
+    identify ${_w}/ideal.lcm --max-noise-ratio 1.2)
+  ident_refused(out-on-validate
+    "--out does not apply to the validate command: it sets the file the command writes; validate writes none"
+    validate ${_w}/ideal-val.lcm --model ${_m}/irb140.yaml -o ${_w}/refused.yaml)
+  ident_refused(omega-without-ctc
+    "--omega needs --controller ctc \\(synth command\\)"
+    synth -P ${_t}/validation.yaml -o ${_w}/refused.lcm --omega 50)
+  ident_refused(friction-on-synth
+    "--friction does not apply to the synth command: it sets what prior copies from the drive file \\(prior only\\)"
+    synth -P ${_t}/validation.yaml -o ${_w}/refused.lcm --friction)
+  ident_refused(log-on-prior
+    "the prior command takes no log file"
+    prior -d ${_m}/irb140-drives.yaml -o ${_w}/refused.yaml ${_w}/ideal.lcm)
   # end to end against the daemons (scripts/identify.sh --short): irb140-plant (realistic,
   # lockstep) + irb140-rt (lockstep, LCM log), identify from 20 s of excitation, validation
-  # within 1.2x the noise floor, closing the loop (identified >= 5x lower max TCP error).
-  # Ports: bus 47651..47655, LCM 8151..8155 (tools/ident/ owns bus 47600-47699, LCM 8100-8199;
+  # within 1.2x the noise floor, closing the loop (max TCP error of the identified model <= the
+  # datasheet prior's and <= 1.05x the plant's true model's); the exit status is the check.
+  # Ports: bus 47651..47656, LCM 8151..8156 (tools/ident/ owns bus 47600-47699, LCM 8100-8199;
   # scripts/identify.sh's default, make identify, uses 47601.., 8101..).
   if(TARGET irb140-plant AND TARGET irb140-rt)
     add_test(NAME ident.e2e-daemons
              COMMAND ${PROJECT_SOURCE_DIR}/scripts/identify.sh --short --port-base 47650 ${PROJECT_BINARY_DIR} ${_w}/e2e)
-    set_tests_properties(ident.e2e-daemons PROPERTIES RUN_SERIAL TRUE TIMEOUT 300
-                         PASS_REGULAR_EXPRESSION "identify.sh: done")
+    set_tests_properties(ident.e2e-daemons PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
   endif()
 endif()

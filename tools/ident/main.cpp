@@ -65,6 +65,9 @@ static const char usage_text[] =
     "prior:\n"
     "      --friction          also copy the drive file's viscous and Coulomb friction\n"
     "\n"
+    "Every option belongs to the commands listed above it (the common ones: identify and validate;\n"
+    "-m, -d, -p: every command; -o: all but validate); any other is refused.\n"
+    "\n"
     "Examples:\n"
     "  irb140-ident prior -d models/irb140-drives.yaml -p realistic -o ctrl.yaml\n"
     "  irb140-ident excite --out trajectories/excitation.yaml -d models/irb140-drives.yaml -p realistic\n"
@@ -76,7 +79,8 @@ struct Args {
         truth_profile = "ideal", nominal, noise_drives, noise_profile = "ideal", program, plant_model, name;
     Options o;
     ExciteOptions e;
-    double max_base_error = -1, max_noise_ratio = -1, omega = 100;
+    double max_base_error = -1, max_noise_ratio = -1, max_mean_error = -1, omega = 100;
+    std::vector<std::string> given; // the options on the command line, by their long name
     std::string controller = "pdg";
     double stop_at = -1, gap_at = -1, nan_at = -1;
     std::string synth_channel = "IRB140_JOINT_STATE";
@@ -106,6 +110,126 @@ static bool num(const char *opt, const char *s, double lo, double hi, double &v)
     return true;
 }
 
+// Which commands each option applies to. An option given to a command that does not use it
+// would be ignored without a word (a gate that is not applied, a file that is not read):
+// check_applicable refuses it instead, and refuses the options that only mean something
+// together with another one.
+enum { C_IDENTIFY = 1, C_VALIDATE = 2, C_EXCITE = 4, C_SYNTH = 8, C_PRIOR = 16, C_ALL = 31 };
+
+struct OptionUse {
+    const char *name;
+    unsigned commands;
+    const char *what; // what the option is for (the refusal says it)
+};
+
+static const OptionUse option_use[] = {
+    {"--help", C_ALL, ""},
+    {"--model", C_ALL, ""},
+    {"--drives", C_ALL, ""},
+    {"--profile", C_ALL, ""},
+    {"--out", C_IDENTIFY | C_EXCITE | C_SYNTH | C_PRIOR, "the file the command writes; validate writes none"},
+    {"--program", C_SYNTH, "the program that synth simulates"},
+    {"--report", C_IDENTIFY, "identify's text report"},
+    {"--csv", C_IDENTIFY, "identify's parameters as CSV"},
+    {"--channel", C_IDENTIFY | C_VALIDATE, "the joint-state channel of the log that is read"},
+    {"--fc", C_IDENTIFY | C_VALIDATE, "the filter of the log's data"},
+    {"--decimate", C_IDENTIFY | C_VALIDATE, "the decimation of the log's data"},
+    {"--vmin", C_IDENTIFY | C_VALIDATE, "which equations of the log are kept"},
+    {"--shift", C_IDENTIFY | C_VALIDATE, "the torque sample of the log's equations"},
+    {"--use-current", C_IDENTIFY | C_VALIDATE, "the torque of the log's equations"},
+    {"--rate", C_IDENTIFY | C_VALIDATE, "the time base of the log"},
+    {"--friction", C_PRIOR, "what prior copies from the drive file"},
+    {"--no-refine", C_IDENTIFY, "identify's Ceres refinement"},
+    {"--ceres-iterations", C_IDENTIFY, "identify's Ceres refinement"},
+    {"--max-cond", C_IDENTIFY, "identify's excitation check"},
+    {"--truth-model", C_IDENTIFY, "identify's score against the truth"},
+    {"--truth-drives", C_IDENTIFY, "identify's score against the truth"},
+    {"--truth-profile", C_IDENTIFY, "identify's score against the truth"},
+    {"--max-base-error", C_IDENTIFY, "identify's gate on the base parameters against the truth"},
+    {"--nominal", C_VALIDATE, "the model validate compares with"},
+    {"--noise-drives", C_VALIDATE, "validate's noise floor"},
+    {"--noise-profile", C_VALIDATE, "validate's noise floor"},
+    {"--max-noise-ratio", C_VALIDATE, "validate's gate against the noise floor"},
+    {"--max-mean-error", C_VALIDATE, "validate's gate on the torque prediction error"},
+    {"--harmonics", C_EXCITE, "the excitation trajectory excite writes"},
+    {"--frequency", C_EXCITE, "the excitation trajectory excite writes"},
+    {"--periods", C_EXCITE, "the excitation trajectory excite writes"},
+    {"--start", C_EXCITE, "the excitation trajectory excite writes"},
+    {"--starts", C_EXCITE, "excite's optimiser"},
+    {"--iterations", C_EXCITE, "excite's optimiser"},
+    {"--name", C_EXCITE, "the name of the program excite writes"},
+    {"--seed", C_EXCITE | C_SYNTH, "excite's optimiser and synth's noise"},
+    {"--controller", C_SYNTH, "synth's controller"},
+    {"--omega", C_SYNTH, "synth's CTC gain"},
+    {"--plant-model", C_SYNTH, "synth's plant"},
+    {"--stop-at", C_SYNTH, "synth's fault injection"},
+    {"--gap-at", C_SYNTH, "synth's fault injection"},
+    {"--nan-at", C_SYNTH, "synth's fault injection"},
+    {"--synth-channel", C_SYNTH, "synth's fault injection"},
+};
+
+static std::string long_name(const std::string &k)
+{
+    if (k == "-h") return "--help";
+    if (k == "-m") return "--model";
+    if (k == "-d") return "--drives";
+    if (k == "-p") return "--profile";
+    if (k == "-o") return "--out";
+    if (k == "-P") return "--program";
+    if (k == "-c") return "--controller";
+    return k;
+}
+
+static bool given(const Args &a, const char *name)
+{
+    for (const std::string &g : a.given)
+        if (g == name) return true;
+    return false;
+}
+
+static int refuse(const std::string &msg)
+{
+    fprintf(stderr, "irb140-ident: %s\n", msg.c_str());
+    return 2;
+}
+
+static int check_applicable(const Args &a)
+{
+    static const char *const names[] = {"identify", "validate", "excite", "synth", "prior"};
+    unsigned cmd = 0;
+    for (int i = 0; i < 5; ++i)
+        if (a.cmd == names[i]) cmd = 1u << i;
+    for (const std::string &g : a.given) {
+        for (const OptionUse &u : option_use) {
+            if (g != u.name || (u.commands & cmd)) continue;
+            std::string users;
+            for (int i = 0; i < 5; ++i)
+                if (u.commands & (1u << i)) users += std::string(users.empty() ? "" : ", ") + names[i];
+            return refuse(g + " does not apply to the " + a.cmd + " command: it sets " + u.what + " (" + users +
+                          " only); it would be ignored");
+        }
+    }
+    if (a.cmd != "identify" && a.cmd != "validate" && !a.log.empty())
+        return refuse("the " + a.cmd + " command takes no log file ('" + a.log + "')");
+    const struct {
+        const char *opt, *needs, *why;
+    } needs[] = {
+        {"--max-base-error", "--truth-model", "the base parameters are scored against the truth model only"},
+        {"--truth-drives", "--truth-model", "the truth's drive terms are added to the truth model only"},
+        {"--truth-profile", "--truth-model", "the truth's drive terms are added to the truth model only"},
+        {"--max-noise-ratio", "--noise-drives", "the noise floor is computed from the noise drive file only"},
+        {"--noise-profile", "--noise-drives", "it names a profile of the noise drive file"},
+    };
+    for (const auto &n : needs)
+        if (given(a, n.opt) && !given(a, n.needs))
+            return refuse(std::string(n.opt) + " needs " + n.needs + " (" + a.cmd + " command): " + n.why +
+                          "; without it the option would be ignored");
+    if (given(a, "--omega") && a.controller != "ctc")
+        return refuse("--omega needs --controller ctc (synth command): it is the CTC gain; the " + a.controller +
+                      " controller would ignore it");
+    return 0;
+}
+
 static int parse(int argc, char **argv, Args &a)
 {
     if (argc < 2) {
@@ -131,6 +255,7 @@ static int parse(int argc, char **argv, Args &a)
             return argv[++i];
         };
         double v;
+        if (k.size() > 1 && k[0] == '-') a.given.push_back(long_name(k));
         if (k == "-h" || k == "--help") { fputs(usage_text, stdout); exit(0); }
         else if (k == "-m" || k == "--model") a.model = val();
         else if (k == "-d" || k == "--drives") a.drives = val();
@@ -158,6 +283,7 @@ static int parse(int argc, char **argv, Args &a)
         else if (k == "--noise-drives") a.noise_drives = val();
         else if (k == "--noise-profile") a.noise_profile = val();
         else if (k == "--max-noise-ratio") { if (!num(k.c_str(), val(), 0, 1e6, a.max_noise_ratio)) return 2; }
+        else if (k == "--max-mean-error") { if (!num(k.c_str(), val(), 0, 1e6, a.max_mean_error)) return 2; }
         else if (k == "--harmonics") { if (!num(k.c_str(), val(), 2, 6, v)) return 2; a.e.harmonics = (int)v; }
         else if (k == "--frequency") { if (!num(k.c_str(), val(), 1e-3, 100, a.e.frequency)) return 2; }
         else if (k == "--periods") { if (!num(k.c_str(), val(), 1, 1000, v)) return 2; a.e.periods = (int)v; }
@@ -198,7 +324,7 @@ static int parse(int argc, char **argv, Args &a)
             return 2;
         }
     }
-    return 0;
+    return check_applicable(a);
 }
 
 static bool load_model(const std::string &path, irb140_model &m, std::string &err)
@@ -503,6 +629,9 @@ static int cmd_validate(Args &a)
         printf("\n");
     }
     printf("mean relative error: nominal %.3f %%, identified %.3f %%\n", 100 * sum_n / 6, 100 * sum_i / 6);
+    if (a.max_mean_error >= 0 && !(100 * sum_i / 6 <= a.max_mean_error))
+        return die("mean relative torque prediction error " + std::to_string(100 * sum_i / 6) + " % above the limit " +
+                   std::to_string(a.max_mean_error) + " %");
     if (unscored) return die("a joint without equations cannot be scored against the noise floor");
     if (!ok) return die("torque prediction error above " + std::to_string(a.max_noise_ratio) + " x the noise floor");
     return 0;

@@ -2,7 +2,8 @@
  * irb140-plant: the simulated arm and its six drives on a CAN bus (docs/plant.md).
  *
  * Lockstep (--lockstep): each SYNC advances the plant by exactly one control period with
- * the commands latched so far, then the six drives answer with feedback: deterministic and
+ * the commands latched so far, then the six drives answer with feedback and the plant sends
+ * TIME (CiA 301) with the simulated time, which ends the cycle's answer: deterministic and
  * as fast as the executive goes. Real time (default): wall time drives the physics, one period
  * per period of CLOCK_MONOTONIC, with the periods' boundaries locked to the SYNC stream, as a
  * drive in synchronous mode locks its control cycle to SYNC: a SYNC ends the period that ran
@@ -70,6 +71,8 @@ typedef struct plant {
     uint16_t reported[IRB140_MAX_DOF];
     double period;
     unsigned long long periods, syncs, bad_frames;
+    unsigned long stalls;   /* real time: SYNCs answered half a period or more after they arrived */
+    double longest_stall;   /* s */
 } plant;
 
 static double now_s(void)
@@ -304,12 +307,36 @@ static void send_feedback(plant *p)
     }
 }
 
+/* Lockstep: the answer to a SYNC ends with TIME, the simulated time it brought the plant to
+   (the executive's cycle ends there, whatever was lost on the way). */
+static void send_time(plant *p)
+{
+    irb140_can_frame f;
+    if (irb140_drive_encode_time(p->sim.t, &f, NULL) == 0) send_frame(p, &f);
+}
+
 static void send_heartbeats(plant *p, uint8_t state)
 {
     for (int i = 0; i < p->sim.model.dof; ++i) {
         irb140_can_frame f;
         if (irb140_drive_encode_heartbeat(i + 1, state, &f, NULL) == 0) send_frame(p, &f);
     }
+}
+
+/* Real time: a SYNC that waited half a period or more in the queue found the plant stalled
+   (the machine did not run it): said at once, so that a test can tell the machine's fault
+   from the code's; the first 20, then only counted. */
+static void note_sync_delay(plant *p, const irb140_can_frame *f)
+{
+    if (!f->timestamp_ns) return;
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    const double waited = (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec - 1e-9 * (double)f->timestamp_ns;
+    if (waited < 0.5 * p->period) return;
+    if (++p->stalls <= 20)
+        fprintf(stderr, "irb140-plant: stalled %.1f ms at t = %.3f s (a SYNC waited that long to be answered)\n",
+                waited * 1e3, p->sim.t);
+    if (waited > p->longest_stall) p->longest_stall = waited;
 }
 
 static void on_frame(plant *p, const irb140_can_frame *f)
@@ -322,8 +349,12 @@ static void on_frame(plant *p, const irb140_can_frame *f)
         p->synced = 1;
         ++p->syncs;
         if (p->opt.lockstep) advance(p);
-        else sync_lock(p, now_s());
+        else {
+            note_sync_delay(p, f);
+            sync_lock(p, now_s());
+        }
         send_feedback(p);
+        if (p->opt.lockstep) send_time(p);
         return;
     }
     int node;
@@ -506,6 +537,9 @@ int main(int argc, char **argv)
     if (!rc && p.opt.bench <= 0) {
         send_heartbeats(&p, IRB140_NMT_BOOTUP);
         rc = run_bus(&p);
+        if (p.stalls)
+            fprintf(stderr, "irb140-plant: stalled %lu times (a SYNC answered half a period or more late), longest %.1f ms\n",
+                    p.stalls, p.longest_stall * 1e3);
         if (p.opt.verbose)
             fprintf(stderr, "irb140-plant: stopped after %llu periods, %llu SYNC, %llu bad frames, "
                     "%llu truth messages (%llu failed), %llu Richardson fallbacks\n",

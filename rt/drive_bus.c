@@ -12,11 +12,14 @@ int64_t drive_bus_now_ns(void)
     return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
 }
 
-int drive_bus_open(drive_bus *db, const char *spec, const irb140_drive_profile *profile)
+int drive_bus_open(drive_bus *db, const char *spec, const irb140_drive_profile *profile, int lockstep,
+                   double rate_hz)
 {
     memset(db, 0, sizeof *db);
     db->profile = profile;
     db->dof = profile->dof;
+    db->lockstep = lockstep;
+    db->period_ns = llround(1e9 / rate_hz);
     irb140_can_options opt;
     memset(&opt, 0, sizeof opt);
     opt.fd_frames = 1;
@@ -24,6 +27,10 @@ int drive_bus_open(drive_bus *db, const char *spec, const irb140_drive_profile *
     if (rc) return rc;
     irb140_can_filter filters[4];
     int n = irb140_drive_filters_executive(filters);
+    if (lockstep) {
+        filters[n].id = IRB140_COB_TIME;
+        filters[n++].mask = IRB140_CAN_EFF_FLAG | IRB140_CAN_RTR_FLAG | IRB140_CAN_SFF_MASK;
+    }
     rc = irb140_can_set_filters(db->bus, filters, n);
     if (!rc) rc = irb140_can_set_error_mask(db->bus, IRB140_CAN_ERR_DEFAULT_MASK);
     if (rc) {
@@ -79,6 +86,7 @@ static void handle_frame(drive_bus *db, const irb140_can_frame *f)
             db->count.frames_late++;
             return;
         }
+        if (db->joint[node - 1].fresh) db->count.frames_duplicate++;
         take_feedback(db, node, &fb);
     } else if (irb140_drive_node_of(f->id, IRB140_COB_EMCY)) {
         irb140_drive_emcy e;
@@ -99,6 +107,13 @@ static void handle_frame(drive_bus *db, const irb140_can_frame *f)
             return;
         }
         if (node <= db->dof) db->joint[node - 1].nmt_state = state;
+    } else if (f->id == IRB140_COB_TIME && db->lockstep) {
+        if (irb140_drive_decode_time(f, NULL, &reason) != 0) {
+            db->count.frames_bad++;
+            db->last_decode_error = reason;
+            return;
+        }
+        db->time_seen = 1;
     } else {
         db->count.frames_unknown++;
     }
@@ -119,6 +134,8 @@ int drive_bus_exchange(drive_bus *db, int64_t deadline_ns, int64_t *io_ns)
         db->joint[i].fresh = 0;
         db->joint[i].emcy_new = 0;
     }
+    db->time_seen = 0;
+    if (db->lockstep) irb140_can_set_injection_time(db->bus, (int64_t)db->count.cycles * db->period_ns);
     irb140_can_frame sync;
     irb140_drive_encode_sync(db->counter, &sync);
     const int64_t t0 = drive_bus_now_ns();
@@ -129,9 +146,13 @@ int drive_bus_exchange(drive_bus *db, int64_t deadline_ns, int64_t *io_ns)
     }
     int64_t last = t0;
     irb140_can_frame frames[IRB140_CAN_MAX_BATCH];
-    while (!all_fresh(db)) {
+    /* real time: until every drive answered; lockstep: until the answer's end (TIME) */
+    while (db->lockstep ? !db->time_seen : !all_fresh(db)) {
         const int64_t now = drive_bus_now_ns();
-        if (now >= deadline_ns) break;
+        if (now >= deadline_ns) {
+            if (db->lockstep) db->count.lockstep_timeouts++;
+            break;
+        }
         long timeout_us = (long)((deadline_ns - now + 999) / 1000);
         int got = irb140_can_receive_batch(db->bus, frames, IRB140_CAN_MAX_BATCH, timeout_us);
         if (got == IRB140_E_TIMEOUT || got == IRB140_E_AGAIN) break;

@@ -3,6 +3,11 @@
  * feedback frames with a deadline, conversion to SI with the drive profile, and the six
  * command frames. Allocation-free after drive_bus_open(); every call is real-time safe.
  *
+ * Lockstep: the cycle's wait ends when the plant's TIME frame (its answer's end) came,
+ * whatever was lost on the way, so a lost frame costs no time and a
+ * run is the same on any machine; the bus's fault-injection clock is then the simulated
+ * time, cycle·period. The deadline stays as a guard against a plant that is gone.
+ *
  * Stale-data policy: a drive whose feedback for this cycle's SYNC counter has not arrived
  * by the deadline keeps its previous value (fresh = 0) and its missing counter grows; the
  * executive faults when a counter reaches its threshold. Feedback for an older counter is
@@ -36,6 +41,8 @@ typedef struct drive_bus_counters {
     uint64_t cycles;
     uint64_t frames_lost;       /* feedback frames missing at the deadline */
     uint64_t frames_late;       /* feedback frames for an earlier SYNC     */
+    uint64_t frames_duplicate;  /* feedback for this SYNC from a drive that had answered */
+    uint64_t lockstep_timeouts; /* lockstep: cycles that ended at the deadline, without TIME */
     uint64_t frames_bad;        /* frames that failed to decode            */
     uint64_t frames_unknown;    /* frames of an id the protocol does not use */
     uint64_t error_frames;      /* CAN error frames                        */
@@ -48,13 +55,18 @@ typedef struct drive_bus {
     const irb140_drive_profile *profile;
     int dof;
     uint8_t counter;            /* SYNC counter of the current cycle */
+    int lockstep;               /* the plant ends each answer with TIME */
+    int64_t period_ns;          /* control period: lockstep's simulated time per cycle */
+    int time_seen;              /* lockstep: this cycle's TIME arrived */
     drive_bus_joint joint[IRB140_DRIVES];
     drive_bus_counters count;
     const char *last_decode_error; /* static reason of the last bad frame */
 } drive_bus;
 
-/* Open `spec` (can.h) with the executive's filters. Returns 0 or an IRB140_E_* code. */
-int drive_bus_open(drive_bus *db, const char *spec, const irb140_drive_profile *profile);
+/* Open `spec` (can.h) with the executive's filters (and TIME in lockstep) for a loop at
+   rate_hz. Returns 0 or an IRB140_E_* code. */
+int drive_bus_open(drive_bus *db, const char *spec, const irb140_drive_profile *profile, int lockstep,
+                   double rate_hz);
 void drive_bus_close(drive_bus *db);
 
 /*

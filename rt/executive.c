@@ -358,6 +358,23 @@ static void account_move(executive *ex, const double *qd)
     if (ex->cst.saturated) s->saturated_cycles++;
 }
 
+void exec_note_stall(executive *ex, double seconds)
+{
+    exec_stalls *st = &ex->stalls;
+    const int move = ex->rec.move;
+    st->count++;
+    st->total += seconds;
+    if (seconds > st->longest) {
+        st->longest = seconds;
+        st->longest_at = (double)ex->cycle / ex->p.rate_hz;
+        st->longest_move = move;
+    }
+    if (move >= 0 && move < EXEC_MAX_MOVES) {
+        ex->moves[move].stalls++;
+        ex->moves[move].longest_stall = fmax(ex->moves[move].longest_stall, seconds);
+    }
+}
+
 int exec_cycle(executive *ex, int64_t deadline_ns, int64_t *io_ns, int64_t *compute_ns)
 {
     const irb140_model *m = ex->model;

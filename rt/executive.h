@@ -42,7 +42,18 @@ typedef struct exec_move_stats {
     double peak_torque[IRB140_MAX_DOF]; /* N·m, |τ_cmd| */
     double energy;              /* J, ∫ Σ τ q̇ dt */
     int saturated_cycles;
+    int stalls;                 /* loop stalls while this move ran (exec_note_stall) */
+    double longest_stall;       /* s */
 } exec_move_stats;
+
+/* Loop stalls: cycles that started or ended a quarter period or more past their deadline
+   (the loop thread was not running: docs/executive.md, "Stalls"). */
+typedef struct exec_stalls {
+    long count;
+    double total, longest;      /* s */
+    double longest_at;          /* s of the run (cycles/rate) when the longest began */
+    int longest_move;           /* move running then, -1 when none */
+} exec_stalls;
 
 /* Command kinds: the same values as irb140_msg.command_t's constants (checked by a test). */
 enum exec_command_kind {
@@ -128,6 +139,7 @@ typedef struct executive {
     int64_t commands_accepted, commands_rejected;
     int moves_done;                    /* programs completed */
     exec_move_stats moves[EXEC_MAX_MOVES];
+    exec_stalls stalls;
     double prev_quat[4];
 
     /* rings to and from the non-real-time thread */
@@ -159,6 +171,10 @@ void exec_apply_command(executive *ex, const exec_command *cmd);
  * the wall clock, so the reference does not fall behind the plant.
  */
 void exec_skip_cycles(executive *ex, int64_t cycles);
+
+/* The loop was held `seconds` past a deadline this cycle: count it, and against the move
+   running (its figures are then the machine's, not the controller's). */
+void exec_note_stall(executive *ex, double seconds);
 
 /* Disable the drives in this cycle's write (shutdown path). */
 void exec_request_disable(executive *ex);

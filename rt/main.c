@@ -44,7 +44,7 @@ static const char usage_text[] =
     "                          wake-up of an idle CPU; costs US/period of the loop's CPU; default 0)\n"
     "      --cpu-latency US    hold /dev/cpu_dma_latency at US us while running (default 0 in real\n"
     "                          time, as cyclictest does: no deep idle states; -1: leave it)\n"
-    "  -T, --duration S        stop after S s (default: until signalled)\n"
+    "  -T, --duration S        stop after S s (lockstep: of simulated time; default: until signalled)\n"
     "  -l, --log FILE          write an LCM log of everything published\n"
     "  -L, --lockstep          no sleeping: for irb140-plant --lockstep\n"
     "      --activate          enable the drives as soon as they answer\n"
@@ -294,7 +294,7 @@ int main(int argc, char **argv)
     if (load_setup(&o, &s)) return 1;
 
     static drive_bus bus;
-    int rc = drive_bus_open(&bus, o.bus, &s.drives);
+    int rc = drive_bus_open(&bus, o.bus, &s.drives, o.lockstep, o.rate);
     if (rc) {
         fprintf(stderr, "irb140-rt: irb140_can_open(%s): %s%s%s\n", o.bus ? o.bus : "auto", irb140_strerror(rc),
                 rc == IRB140_E_SYSTEM ? ": " : "", rc == IRB140_E_SYSTEM ? strerror(errno) : "");

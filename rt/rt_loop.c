@@ -127,6 +127,9 @@ int rt_loop_run(rt_loop *loop)
 
         const int64_t end = drive_bus_now_ns();
         if (!ex->p.lockstep) {
+            /* a stall: this cycle woke up, or ended, a quarter period or more past its deadline */
+            const int64_t held = (wake - next > end - next - period) ? wake - next : end - next - period;
+            if (held * 4 >= period) exec_note_stall(ex, (double)held / 1e9);
             next += period;
             if (end > next) {
                 /* overrun: skip to the first deadline still ahead */
@@ -152,7 +155,8 @@ int rt_loop_run(rt_loop *loop)
 
         /* stopping: carry the disable to the drives for a few cycles, then leave */
         if (disable_cycles < 0) {
-            const double run_s = (double)(end - t_start) / 1e9;
+            /* lockstep: simulated time, so that a run is the same on any machine */
+            const double run_s = ex->p.lockstep ? (double)ex->cycle / ex->p.rate_hz : (double)(end - t_start) / 1e9;
             int want_stop = loop->stop || loop->shutdown_requested ||
                             (loop->duration_s > 0.0 && run_s >= loop->duration_s);
             if (loop->exit_when_done && ex->moves_done > 0 && ++done_hold > (int)(0.2 * ex->p.rate_hz)) want_stop = 1;

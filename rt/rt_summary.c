@@ -40,6 +40,14 @@ void summary_print_moves(FILE *out, const executive *ex)
         fprintf(out, "%-4s %-22s %10.3f %10.3f %10s  %-47s %9.3f\n", "all", "", worst * 1e6,
                 sqrt(sum_sq / samples) * 1e6, "", "", energy);
     fprintf(out, "max TCP position error over the program: %.3f um\n", worst * 1e6);
+    for (int k = 0, shown = -1; k < tr->count; ++k) {
+        const int mv = tr->seg[k].move;
+        if (mv == shown || mv < 0 || mv >= EXEC_MAX_MOVES || !ex->moves[mv].stalls) continue;
+        shown = mv;
+        fprintf(out, "STALL in move %d \"%s\": the loop was held up to %.1f ms (%d stalls): its errors are the "
+                     "machine's, not the controller's\n",
+                mv + 1, tr->seg[k].name, ex->moves[mv].longest_stall * 1e3, ex->moves[mv].stalls);
+    }
 }
 
 static void row(FILE *out, const char *name, const timing_stats *s)
@@ -65,6 +73,21 @@ void summary_print_loop(FILE *out, const executive *ex, const loop_window *t)
             (unsigned long long)ex->bus->count.frames_unknown, (unsigned long long)ex->bus->count.error_frames,
             (unsigned long long)ex->bus->count.send_errors, (long long)ex->commands_accepted,
             (long long)ex->commands_rejected);
+    fprintf(out, "feedback duplicates %llu, lockstep timeouts %llu\n",
+            (unsigned long long)ex->bus->count.frames_duplicate, (unsigned long long)ex->bus->count.lockstep_timeouts);
+    irb140_can_stats cs;
+    irb140_can_get_stats(ex->bus->bus, &cs);
+    if (cs.inject_dropped || cs.inject_delayed || cs.inject_duplicated)
+        fprintf(out, "bus fault injection: dropped %llu, delayed %llu, duplicated %llu, held at the end %llu\n",
+                (unsigned long long)cs.inject_dropped, (unsigned long long)cs.inject_delayed,
+                (unsigned long long)cs.inject_duplicated, (unsigned long long)cs.inject_held);
+    const exec_stalls *st = &ex->stalls;
+    if (st->count)
+        fprintf(out, "loop stalls %ld (a quarter period or more past a deadline), longest %.1f ms at t = %.3f s "
+                     "(move %d), total %.1f ms\n",
+                st->count, st->longest * 1e3, st->longest_at, st->longest_move + 1, st->total * 1e3);
+    else
+        fprintf(out, "loop stalls 0\n");
     fprintf(out, "final state %s%s%s\n", lifecycle_state_name(ex->lc.state), ex->lc.reason[0] ? ": " : "",
             ex->lc.reason);
 }

@@ -180,6 +180,30 @@ static void test_feedback_rejects(void **state)
     assert_int_equal(irb140_drive_decode_feedback(&g, NULL, &d, &why), IRB140_E_INVAL);
 }
 
+/* CiA 301 TIME_OF_DAY: 1 day and 12345.678 s = day 1, 12 345 678 ms = 0x00BC614E (by hand). */
+static void test_time_of_day(void **state)
+{
+    (void)state;
+    irb140_can_frame f;
+    assert_int_equal(irb140_drive_encode_time(86400.0 + 12345.678, &f, NULL), 0);
+    static const uint8_t want[6] = {0x4E, 0x61, 0xBC, 0x00, 0x01, 0x00};
+    assert_int_equal(f.id, 0x100);
+    assert_int_equal(f.len, 6);
+    assert_int_equal(f.flags, 0);
+    assert_memory_equal(f.data, want, 6);
+    double t = 0;
+    assert_int_equal(irb140_drive_decode_time(&f, &t, NULL), 0);
+    assert_true(t == 86400.0 + 12345.678);
+    const char *why = NULL;
+    f.data[3] = 0x10; /* ms after midnight beyond a day: reserved bits */
+    assert_int_equal(irb140_drive_decode_time(&f, &t, &why), IRB140_E_RANGE);
+    assert_non_null(why);
+    f.len = 8;
+    assert_int_equal(irb140_drive_decode_time(&f, &t, NULL), IRB140_E_INVAL);
+    assert_int_equal(irb140_drive_encode_time(-1.0, &f, NULL), IRB140_E_RANGE);
+    assert_int_equal(irb140_drive_encode_time(0.0 / 0.0, &f, NULL), IRB140_E_NONFINITE);
+}
+
 static void test_emcy_and_heartbeat(void **state)
 {
     (void)state;
@@ -253,6 +277,7 @@ int main(void)
         cmocka_unit_test(test_command_rejects),
         cmocka_unit_test(test_feedback_round_trip),
         cmocka_unit_test(test_feedback_rejects),
+        cmocka_unit_test(test_time_of_day),
         cmocka_unit_test(test_emcy_and_heartbeat),
         cmocka_unit_test(test_filters),
     };

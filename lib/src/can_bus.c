@@ -140,7 +140,9 @@ int irb140_can_set_error_mask(irb140_can_bus *bus, uint32_t mask)
 
 void irb140_can_get_stats(const irb140_can_bus *bus, irb140_can_stats *stats)
 {
-    if (bus && stats) *stats = bus->stats;
+    if (!bus || !stats) return;
+    *stats = bus->stats;
+    stats->inject_held = (uint64_t)bus->inject.count;
 }
 
 int irb140_can_filter_match(const irb140_can_filter *filter, uint32_t id)

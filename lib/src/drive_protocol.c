@@ -91,6 +91,31 @@ int irb140_drive_decode_sync(const irb140_can_frame *f, uint8_t *counter, const 
     return 0;
 }
 
+/* ---- TIME (CiA 301 TIME_OF_DAY) ---- */
+#define MS_PER_DAY 86400000LL
+int irb140_drive_encode_time(double t_s, irb140_can_frame *f, const char **reason)
+{
+    if (!f) FAIL(IRB140_E_INVAL, "no frame");
+    if (!isfinite(t_s)) FAIL(IRB140_E_NONFINITE, "time is not a finite number");
+    if (t_s < 0.0 || t_s >= 65536.0 * 86400.0) FAIL(IRB140_E_RANGE, "time outside 0..65535 days");
+    const long long ms = llround(t_s * 1000.0);
+    frame_header(f, IRB140_COB_TIME, IRB140_LEN_TIME, 0);
+    put_u32(f->data, (uint32_t)(ms % MS_PER_DAY));
+    put_u16(f->data + 4, (uint16_t)(ms / MS_PER_DAY));
+    return 0;
+}
+
+int irb140_drive_decode_time(const irb140_can_frame *f, double *t_s, const char **reason)
+{
+    int node = 0;
+    int rc = check_frame(f, IRB140_COB_TIME, 0, 0, IRB140_LEN_TIME, &node, reason);
+    if (rc) return rc;
+    const uint32_t ms = get_u32(f->data);
+    if (ms >= MS_PER_DAY) FAIL(IRB140_E_RANGE, "ms after midnight >= 86400000 (reserved bits set)");
+    if (t_s) *t_s = ((double)get_u16(f->data + 4) * (double)MS_PER_DAY + (double)ms) / 1000.0;
+    return 0;
+}
+
 /* ---- COMMAND ---- */
 int irb140_drive_encode_command(int node, const irb140_drive_command *c, irb140_can_frame *f,
                                 const char **reason)

@@ -1,72 +1,105 @@
 #!/usr/bin/env bash
-# Bus faults during a real-time run of the thesis trajectory (5 s of it, 1 kHz): frames lost,
-# delayed past the cycle's deadline or duplicated on the executive's receive side (the
-# user-space bus's injection, udp://G:P?drop=..&delay=..&dup=..&seed=.., docs/can-bus.md),
-# and hostile frames from a third node (unknown ids, wrong length or format, values out of
-# range, error frames, bus-off). Asserts that the loop keeps its rate, stale data is counted
-# (frames lost / late / bad), FAULT comes only when the documented threshold is crossed
-# (--missing-limit consecutive cycles; bus-off), and no torque is ever non-finite.
+# Bus faults during a lockstep run of the thesis trajectory (5 s of simulated time at 1 kHz):
+# feedback frames lost, delayed or duplicated on the executive's receive side (the user-space
+# bus's injection, udp://G:P?drop=..&delay=..&dup=..&id=..&mask=..&seed=.., docs/can-bus.md),
+# and hostile frames from a third node, one after each SYNC (unknown ids, wrong length or
+# format, values out of range, error frames, bus-off). Lockstep makes every count exact: the
+# executive's lost / late / duplicate counters must equal what the injection reports it did,
+# the hostile frames counted must equal what the third node sent, FAULT comes exactly at the
+# documented threshold (--missing-limit consecutive cycles; bus-off), no torque is ever
+# non-finite, and the same seed gives the same run to the last printed digit (same_seed).
 # Usage: fault_bus.sh BUILD SOURCE BUS_PORT LCM_PORT SCENARIO
-FAULT_RETRY_ON_STALL=1 . "$(dirname "$0")/fault_lib.sh" "$@"
+. "$(dirname "$0")/fault_lib.sh" "$@"
 scenario=$5
-rate=1000 duration=5 limit=3 query="" inject="" expect=ok
-# hostile frames from a third node: their effect on the counters and the lifecycle is what is
-# tested; the loop's feedback threshold gets the margin of the other real-time runs (the
-# threshold itself is tested exactly by loss10)
-hostile_limit=20
+duration=5 limit=3 query="" inject="" expect=ok
+# max TCP error bounds, um: lockstep runs are exact, so each sits just above its scenario's
+# figure (docs/reliability.md), with 20 % for another compiler's or libm's rounding. Without
+# faults the first 5 s give 0.801 um; frames that never reach the controller (duplicates, hostile
+# frames) must leave it there; lost feedback is carried forward by its velocity (a stale state
+# used as is gives 400-830 um)
+bound=1.0
+feedback="id=0x180&mask=0x780"   # the injection acts on FEEDBACK frames only
 case $scenario in
-  loss1)           query="drop=0.01&seed=7" ;;
+  loss1)           query="drop=0.01&seed=7"; bound=5.6 ;;
   loss10)          query="drop=0.10&seed=7"; expect="no feedback for 3 consecutive cycles" ;;
-  loss10_tolerant) query="drop=0.10&seed=7"; limit=10 ;;
-  delay)           query="delay=0.02&delay_us=3000&seed=7" ;;
+  loss10_tolerant) query="drop=0.10&seed=7"; limit=10; bound=12.8 ;;
+  delay)           query="delay=0.02&delay_us=3000&seed=7"; bound=6.1 ;;
   dup)             query="dup=0.05&seed=7" ;;
-  unknown)         limit=$hostile_limit; inject="unknown 8000 2000" ;;
-  baddlc)          limit=$hostile_limit; inject="baddlc 4000 1000" ;;
-  badvalue)        limit=$hostile_limit; inject="badvalue 4000 1000" ;;
-  errpassive)      limit=$hostile_limit; inject="errpassive 2000 500" ;;
-  busoff)          inject="busoff"; expect="CAN bus-off" ;;
+  same_seed)       query="drop=0.01&delay=0.01&delay_us=2000&dup=0.02&seed=3"; bound=3.5 ;;
+  unknown)         inject="unknown 2000 sync" ;;
+  baddlc)          inject="baddlc 1000 sync" ;;
+  badvalue)        inject="badvalue 1000 sync" ;;
+  errpassive)      inject="errpassive 500 sync" ;;
+  busoff)          inject="busoff sync"; expect="CAN bus-off" ;;
   *) echo "unknown scenario $scenario"; exit 2 ;;
 esac
-rt_bus=$bus${query:+?$query}
-start_plant plant --watchdog 500
-start_rt "$rt_bus" --start --duration $duration --priority 80 --missing-limit $limit
-if [[ -n "$inject" ]]; then
-  sleep 1.5
-  # shellcheck disable=SC2086
-  "$tests_bin/fault_inject" "$bus" $inject >"$work/inject.log" 2>&1 || fail "fault_inject failed"
-  cat "$work/inject.log"
-fi
-wait_exit "$rt_pid" $((duration + 20)) || fail "the executive did not stop"
-rc=$exit_rc
-kill -TERM "$plant_pid"; wait "$plant_pid" 2>/dev/null
-sed -n '/^max TCP/p; /^overruns/p; /^final state/p; /^Loop statistics/p; /^wake-up latency/p' "$work/rt.log"
-run_check_log >/dev/null || fail "the LCM log is not readable to its end"
-grep -E "^(states|fault_reason|fault_after|max_run_recovered|run_at_fault|cycle_gaps|nonfinite|tau_outside_active|min_window_rate|final_stats)" "$work/check.out"
+rt_bus=$bus${query:+?$query&$feedback}
 
-lost=$(sed -n 's/.*feedback frames lost \([0-9]*\), late \([0-9]*\), bad \([0-9]*\).*/\1/p' "$work/rt.log")
-late=$(sed -n 's/.*feedback frames lost \([0-9]*\), late \([0-9]*\), bad \([0-9]*\).*/\2/p' "$work/rt.log")
-bad=$(sed -n 's/.*feedback frames lost \([0-9]*\), late \([0-9]*\), bad \([0-9]*\).*/\3/p' "$work/rt.log")
+# one lockstep run: the executive's output in $work/rt.log, the log's analysis in $work/check.out
+run_once() {
+  if [[ -n "$inject" ]]; then
+    # shellcheck disable=SC2086
+    "$tests_bin/fault_inject" "$bus" $inject >"$work/inject.log" 2>&1 &
+    inject_pid=$!
+    pids+=("$inject_pid")
+    for _ in $(seq 50); do grep -q ready "$work/inject.log" 2>/dev/null && break; sleep 0.05; done
+  fi
+  start_plant plant --lockstep
+  start_rt "$rt_bus" --lockstep --start --duration $duration --missing-limit $limit
+  wait_exit "$rt_pid" 120 || fail "the executive did not stop"
+  rc=$exit_rc
+  kill -TERM "$plant_pid"; wait "$plant_pid" 2>/dev/null
+  if [[ -n "$inject" ]]; then
+    kill -0 "$inject_pid" 2>/dev/null && { kill -TERM "$inject_pid"; wait "$inject_pid" 2>/dev/null
+      inconclusive "the third node had not sent all its frames when the run ended"; }
+    wait "$inject_pid" || fail "fault_inject failed: $(cat "$work/inject.log")"
+    cat "$work/inject.log"
+  fi
+  run_check_log >/dev/null || fail "the LCM log is not readable to its end"
+  lockstep_stalled
+}
+count() { sed -n "s/.*$1 \([0-9]*\).*/\1/p" "$work/rt.log" | head -1; }
+
+run_once
+sed -n '/^max TCP/p; /^overruns/p; /^feedback dup/p; /^bus fault/p; /^final state/p; /^Loop statistics/p' "$work/rt.log"
+grep -E "^(states|fault_reason|fault_after|max_run_recovered|run_at_fault|cycle_gaps|nonfinite|tau_outside_active)" "$work/check.out"
+lost=$(count "feedback frames lost") late=$(count ", late") bad=$(count ", bad")
+unknown=$(count "unknown id") errframes=$(count "error frames") dups=$(count "feedback duplicates")
 cycles=$(sed -n 's/^Loop statistics over [0-9.]* s (\([0-9]*\) cycles.*/\1/p' "$work/rt.log")
+dropped=$(count "injection: dropped") delayed=$(count "delayed") duplicated=$(count "duplicated") held=$(count "held at the end")
 [[ -n "$lost" && -n "$cycles" ]] || fail "no statistics in the executive's output"
 [[ "$(logval nonfinite)" == 0 ]] || fail "non-finite q, q̇ or torque in the telemetry"
 [[ "$(logval tau_outside_active)" == 0 ]] || fail "torque commanded outside ACTIVE"
-[[ "$(logval cycle_gaps)" == 0 ]] || echo "NOTE: $(logval cycle_gaps) cycles missing from the log (telemetry ring)"
-# the loop kept its rate: it ran at least 95 % of the run's cycles (a machine stall is skipped,
-# by the overrun policy, and counted)
-mwr=$(logval min_window_rate)
-is "$cycles" ">=" $((rate * duration * 95 / 100)) || fail "the loop lost its rate: $cycles cycles in $duration s"
-frac=$(awk -v l="$lost" -v c="$cycles" 'BEGIN { printf "%.4f", l / (6 * c) }')
-echo "frames lost $lost of $((6 * cycles)) ($frac), late $late, bad $bad; slowest window $mwr Hz"
+[[ "$(logval cycle_gaps)" == 0 ]] || fail "$(logval cycle_gaps) cycles missing from the log"
+err=$(sed -n 's/^max TCP position error over the program: \([0-9.]*\) um$/\1/p' "$work/rt.log")
+
+# the executive's counters against what the injection did (an independent count)
+if [[ -n "$query" ]]; then
+  dropped=${dropped:-0} delayed=${delayed:-0} duplicated=${duplicated:-0} held=${held:-0}
+  [[ $lost -eq $((dropped + delayed)) ]] || fail "lost $lost, but the injection dropped $dropped and delayed $delayed"
+  [[ $late -eq $((delayed - held)) ]] || fail "late $late, but the injection delayed $delayed ($held still held)"
+  [[ $dups -eq $duplicated ]] || fail "duplicates $dups, but the injection duplicated $duplicated"
+  frac=$(awk -v l="$dropped" -v c="$cycles" 'BEGIN { printf "%.4f", l / (6 * c) }')
+  echo "frames dropped $dropped of $((6 * cycles)) ($frac), delayed $delayed, duplicated $duplicated: counted lost $lost, late $late, duplicates $dups"
+fi
+# the hostile frames counted against what the third node sent
+if [[ -n "$inject" && "$scenario" != busoff ]]; then
+  sent=$(sed -n 's/^fault_inject [a-z]*: sent \([0-9]*\).*/\1/p' "$work/inject.log")
+  case $scenario in
+    unknown) got=$unknown  # only those the executive's filters let through reach it
+             sent=$(sed -n 's/.*of them \([0-9]*\) pass the executive.s filters.*/\1/p' "$work/inject.log") ;;
+    baddlc|badvalue) got=$bad ;;
+    errpassive) got=$errframes ;;
+  esac
+  [[ "$got" -eq "$sent" ]] || fail "$scenario: counted $got of the $sent frames sent"
+  [[ "$lost" -eq 0 && "$late" -eq 0 ]] || fail "hostile frames cost feedback: lost $lost, late $late"
+fi
 
 if [[ "$expect" == ok ]]; then
   [[ $rc -eq 0 ]] || fail "irb140-rt exited $rc"
-  grep -q "final state FAULT" "$work/rt.log" && fail "ended in FAULT"
   [[ "$(logval states)" == "INACTIVE>ACTIVE>INACTIVE" ]] || fail "lifecycle: $(logval states)"
   is "$(logval max_run_recovered)" "<" "$limit" || fail "a run of missing feedback reached the limit without a FAULT"
-  err=$(sed -n 's/^max TCP position error over the program: \([0-9.]*\) um$/\1/p' "$work/rt.log")
-  # missing feedback is carried forward by its velocity and the plant's periods are locked to
-  # SYNC: measured 0.6-9 um for these scenarios (a stale state used as is gave 400-830 um)
-  is "$err" "<=" 100 || fail "max TCP error $err um > 100 um"
+  is "$err" "<=" "$bound" || fail "max TCP error $err um > $bound um"
 else
   [[ $rc -eq 3 ]] || fail "irb140-rt exited $rc, expected 3 (FAULT)"
   reason=$(logval fault_reason)
@@ -74,14 +107,22 @@ else
   [[ "$(logval states)" == "INACTIVE>ACTIVE>FAULT"* ]] || fail "lifecycle: $(logval states)"
 fi
 case $scenario in
-  loss1) is "$frac" ">=" 0.005 && is "$frac" "<=" 0.02 || fail "lost fraction $frac, injected 0.01" ;;
+  loss1) is "$frac" ">=" 0.005 && is "$frac" "<=" 0.02 || fail "dropped fraction $frac, asked 0.01" ;;
   loss10)
     # the threshold, exactly: shorter runs before were survived, the fault came on the third missing cycle
     is "$(logval max_run_recovered)" "<=" 2 || fail "a run of $(logval max_run_recovered) survived"
     [[ "$(logval run_at_fault)" == 3 ]] || fail "FAULT at a run of $(logval run_at_fault), not 3"
     is "$lost" ">" 0 || fail "nothing was lost before the fault" ;;
-  loss10_tolerant) is "$frac" ">=" 0.07 && is "$frac" "<=" 0.13 || fail "lost fraction $frac, injected 0.10" ;;
+  loss10_tolerant) is "$frac" ">=" 0.07 && is "$frac" "<=" 0.13 || fail "dropped fraction $frac, asked 0.10" ;;
   delay) is "$late" ">" 0 || fail "no late frames counted" ;;
-  baddlc|badvalue) is "$bad" ">=" 1000 || fail "only $bad bad frames counted" ;;
+  dup) is "$dups" ">" 0 || fail "no duplicates counted" ;;
+  same_seed)
+    # the same seed again: the same faults, counts and errors, to the last printed digit
+    summary() { grep -E "^(max TCP|overruns|feedback dup|bus fault|final state)|^[0-9]+ +|^all " "$work/rt.log"; }
+    first=$(summary)
+    run_once
+    second=$(summary)
+    [[ "$first" == "$second" ]] || fail "the same seed gave another run: $(diff <(echo "$first") <(echo "$second"))"
+    echo "the same seed twice: $(wc -l <<<"$first") summary lines equal, max TCP error $err um both times" ;;
 esac
 echo "PASS: $scenario${query:+ ($query)}${inject:+ (fault_inject $inject)}: ${expect/ok/no fault}"

@@ -13,6 +13,8 @@
  *   fault_inject BUS busoff           one bus-off error frame
  *   fault_inject BUS listen S         for S s (or until SIGTERM/SIGINT): per node the sequence of
  *                                     distinct control words in COMMAND frames, and SYNC count
+ * HZ "sync" instead of a rate: one frame after each SYNC seen, starting with the 10th, for a
+ * lockstep run (busoff: after the 100th); "ready" is printed once listening.
  * Exit status 0, 2 for usage, 1 when the bus fails.
  */
 #define _GNU_SOURCE
@@ -92,26 +94,65 @@ static void make_frame(const char *mode, long k, irb140_can_frame *f)
     }
 }
 
+/* hz > 0: pace the k-th frame; hz == 0 (lockstep): wait for the next SYNC, 10 before the first. */
+static int pace(irb140_can_bus *bus, double t0, long k, double hz)
+{
+    if (hz > 0) {
+        sleep_s(t0 + (double)k / hz - now_s());
+        return 0;
+    }
+    for (int seen = 0; seen < (k == 0 ? 10 : 1) && !g_stop;) {
+        irb140_can_frame f;
+        int rc = irb140_can_receive(bus, &f, 10000000);
+        if (rc == IRB140_E_TIMEOUT) return 1;
+        if (rc == 0 && f.id == IRB140_COB_SYNC) ++seen;
+    }
+    return 0;
+}
+
+static void listen_sync_only(irb140_can_bus *bus)
+{
+    irb140_can_filter sync = {IRB140_COB_SYNC, IRB140_CAN_EFF_FLAG | IRB140_CAN_RTR_FLAG | IRB140_CAN_SFF_MASK};
+    irb140_can_set_filters(bus, &sync, 1);
+    irb140_can_set_error_mask(bus, 0);
+    printf("ready\n");
+    fflush(stdout);
+}
+
 static int send_mode(irb140_can_bus *bus, const char *mode, long n, double hz)
 {
     const double t0 = now_s();
-    long sent = 0, refused = 0;
+    if (hz == 0) listen_sync_only(bus);
+    long sent = 0, refused = 0, pass = 0;
+    irb140_can_filter flt[4];
+    const int nflt = irb140_drive_filters_executive(flt);
     for (long k = 0; k < n && !g_stop; ++k) {
         irb140_can_frame f;
         make_frame(mode, k, &f);
+        if (pace(bus, t0, k, hz)) return 1;
         int rc = irb140_can_send(bus, &f);
         if (rc == IRB140_E_SYSTEM) return 1;
-        if (rc) ++refused; else ++sent;
-        sleep_s(t0 + (double)(k + 1) / hz - now_s());
+        if (rc) {
+            ++refused;
+            continue;
+        }
+        ++sent;
+        for (int i = 0; i < nflt; ++i)
+            if (irb140_can_filter_match(&flt[i], f.id)) { ++pass; break; }
     }
-    printf("fault_inject %s: sent %ld refused %ld\n", mode, sent, refused);
+    printf("fault_inject %s: sent %ld refused %ld, of them %ld pass the executive's filters\n", mode, sent, refused, pass);
     return 0;
 }
 
 static int send_error(irb140_can_bus *bus, int busoff, long n, double hz)
 {
     const double t0 = now_s();
+    if (hz == 0) listen_sync_only(bus);
     for (long k = 0; k < n && !g_stop; ++k) {
+        if (busoff && hz == 0)
+            for (int j = 0; j < 10; ++j)
+                if (pace(bus, t0, 0, 0)) return 1;
+        if (pace(bus, t0, k, hz)) return 1;
         irb140_can_frame f;
         memset(&f, 0, sizeof f);
         f.len = 8;
@@ -124,7 +165,6 @@ static int send_error(irb140_can_bus *bus, int busoff, long n, double hz)
             f.data[7] = 100;
         }
         if (irb140_can_send(bus, &f) != 0) return 1;
-        sleep_s(t0 + (double)(k + 1) / hz - now_s());
     }
     printf("fault_inject %s: sent %ld\n", busoff ? "busoff" : "errpassive", n);
     return 0;
@@ -185,7 +225,7 @@ static int listen_bus(irb140_can_bus *bus, double seconds)
 int main(int argc, char **argv)
 {
     if (argc < 3) {
-        fprintf(stderr, "usage: fault_inject BUS unknown|baddlc|badvalue|errpassive N HZ | BUS busoff | BUS listen S\n");
+        fprintf(stderr, "usage: fault_inject BUS unknown|baddlc|badvalue|errpassive N HZ|sync | BUS busoff [sync] | BUS listen S\n");
         return 2;
     }
     struct sigaction sa;
@@ -203,14 +243,19 @@ int main(int argc, char **argv)
     }
     const char *mode = argv[2];
     int rc;
+    const double hz = argc == 5 ? (!strcmp(argv[4], "sync") ? 0.0 : atof(argv[4])) : 0.0;
+    if (argc == 5 && hz <= 0 && strcmp(argv[4], "sync")) {
+        fprintf(stderr, "fault_inject: HZ must be > 0 or \"sync\"\n");
+        return 2;
+    }
     if (!strcmp(mode, "busoff")) {
-        rc = send_error(bus, 1, 1, 1000);
+        rc = send_error(bus, 1, 1, argc == 4 && !strcmp(argv[3], "sync") ? 0.0 : 1000);
     } else if (!strcmp(mode, "listen") && argc == 4) {
         rc = listen_bus(bus, atof(argv[3]));
     } else if (argc == 5 && (!strcmp(mode, "unknown") || !strcmp(mode, "baddlc") || !strcmp(mode, "badvalue"))) {
-        rc = send_mode(bus, mode, atol(argv[3]), atof(argv[4]));
+        rc = send_mode(bus, mode, atol(argv[3]), hz);
     } else if (argc == 5 && !strcmp(mode, "errpassive")) {
-        rc = send_error(bus, 0, atol(argv[3]), atof(argv[4]));
+        rc = send_error(bus, 0, atol(argv[3]), hz);
     } else {
         fprintf(stderr, "fault_inject: bad arguments\n");
         rc = 2;

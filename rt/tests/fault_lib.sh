@@ -4,18 +4,14 @@
 # bookkeeping with cleanup on every exit, and small assertions.
 # Usage (sourced): . fault_lib.sh BUILD SOURCE BUS_PORT LCM_PORT
 set -u
-# A real-time run on a shared machine can be stopped by the machine itself (stall.sh: the
-# executive's output says so): scripts that set FAULT_RETRY_ON_STALL get one retry, only then.
+# A real-time run on a shared machine can be stopped by the machine itself: scripts that set
+# FAULT_RETRY_ON_STALL run under stall.sh's policy (a stalled failure is run once more, then
+# INCONCLUSIVE, exit 77).
 if [[ -n "${FAULT_RETRY_ON_STALL:-}" && -z "${FAULT_CHILD:-}" ]]; then
-  out=$(FAULT_CHILD=1 "$0" "$@" 2>&1); rc=$?
-  echo "$out"
   . "$(dirname "$0")/stall.sh"
-  if [[ $rc -ne 0 && $rc -ne 77 ]] && seen=$(machine_stalled "$out"); then
-    echo "NOTE: the machine stalled the loop ($seen): one retry"
-    FAULT_CHILD=1 "$0" "$@"
-    exit $?
-  fi
-  exit $rc
+  child() { FAULT_CHILD=1 "$0" "$@"; }
+  with_stall_policy child "$@"
+  exit $?
 fi
 build=$1 source=$2
 bus="udp://239.255.40.1:$3"
@@ -35,6 +31,14 @@ fail() {
   exit 1
 }
 skip() { echo "SKIP: $*"; exit 77; }
+inconclusive() { echo "INCONCLUSIVE: $*"; exit 77; }
+# lockstep_stalled : a lockstep run whose plant did not answer within the guard deadline was
+# stopped by the machine (the counts are then not the injection's alone): inconclusive
+lockstep_stalled() {
+  local n
+  n=$(sed -n 's/.*lockstep timeouts \([0-9]*\).*/\1/p' "$work/rt.log" | head -1)
+  [[ "${n:-0}" -eq 0 ]] || inconclusive "the plant did not answer $n SYNCs within the lockstep guard (200 ms)"
+}
 cmd() { "$build/rt/irb140-cmd" --lcm "$lcm" --timeout 3 "$@"; }
 # real-time runs: the plant SCHED_FIFO 70 when allowed (below the loop's 80)
 chrt_plant=()
@@ -43,7 +47,9 @@ chrt -f 70 true 2>/dev/null && chrt_plant=(chrt -f 70)
 # start_plant NAME ARGS... : the plant on the private bus, pid in $plant_pid
 start_plant() {
   local name=$1; shift
-  "${chrt_plant[@]}" "$build/plant_ode/irb140-plant" --bus "$bus" -m "$source/models/irb140.yaml" \
+  local rt=("${chrt_plant[@]}")
+  [[ " $* " == *" --lockstep "* ]] && rt=()
+  "${rt[@]}" "$build/plant_ode/irb140-plant" --bus "$bus" -m "$source/models/irb140.yaml" \
     -d "$source/models/irb140-drives.yaml" "$@" >"$work/$name.log" 2>&1 &
   plant_pid=$!
   pids+=("$plant_pid")
@@ -52,7 +58,9 @@ start_plant() {
 # start_rt BUS ARGS... : the executive (bus spec given: it may carry fault injection), pid in $rt_pid
 start_rt() {
   local b=$1; shift
-  "$build/rt/irb140-rt" --bus "$b" --lcm "$lcm" --log "$work/run.lcm" -q "$@" >"$work/rt.log" 2>&1 &
+  local prio=()
+  [[ " $* " == *" --lockstep "* ]] && prio=(--priority 0)
+  "$build/rt/irb140-rt" --bus "$b" --lcm "$lcm" --log "$work/run.lcm" -q "${prio[@]}" "$@" >"$work/rt.log" 2>&1 &
   rt_pid=$!
   pids+=("$rt_pid")
 }

@@ -18,12 +18,26 @@ set_target_properties(check_log fault_inject fault_lcm PROPERTIES RUNTIME_OUTPUT
 
 set(_args ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 
-# Lockstep: deterministic, may run in parallel with other tests.
+# Lockstep: deterministic (the same counts and errors on any machine), may run in parallel.
+set(_lockstep_tests fault_plant_kill fault_signals_lockstep)
 add_test(NAME fault_plant_kill COMMAND ${_faults}/fault_plant_kill.sh ${_args} 47501 8001)
 add_test(NAME fault_signals_lockstep COMMAND ${_faults}/fault_signals.sh ${_args} 47502 8002 lockstep)
-set_tests_properties(fault_plant_kill fault_signals_lockstep PROPERTIES TIMEOUT 240 PASS_REGULAR_EXPRESSION "PASS")
+# bus faults: loss, delays, duplicates (udp://G:P?... on the executive's receive side), the
+# same seed twice, hostile frames from a third node, error frames and bus-off
+set(_port 47520)
+set(_lcm 8020)
+foreach(scenario loss1 loss10 loss10_tolerant delay dup same_seed unknown baddlc badvalue errpassive busoff)
+  add_test(NAME fault_bus_${scenario} COMMAND ${_faults}/fault_bus.sh ${_args} ${_port} ${_lcm} ${scenario})
+  list(APPEND _lockstep_tests fault_bus_${scenario})
+  math(EXPR _port "${_port}+1")
+  math(EXPR _lcm "${_lcm}+1")
+endforeach()
+set_tests_properties(${_lockstep_tests} PROPERTIES TIMEOUT 240 PASS_REGULAR_EXPRESSION "PASS"
+  FAIL_REGULAR_EXPRESSION "FAIL:" SKIP_RETURN_CODE 77 LABELS "system;fault")
 
-# Real time: run alone, the plant at SCHED_FIFO 70 and the loop at 80.
+# Real time (wall clock, SCHED_FIFO): what only real time shows, the drives' SYNC watchdog and
+# the loop under signals, CPU load and hostile commands. Run alone, the plant at SCHED_FIFO 70
+# and the loop at 80; a machine stall makes a run inconclusive (stall.sh).
 set(_rt_tests "")
 macro(fault_rt name)
   add_test(NAME ${name} COMMAND ${ARGN})
@@ -31,17 +45,9 @@ macro(fault_rt name)
 endmacro()
 fault_rt(fault_exec_kill ${_faults}/fault_exec_kill.sh ${_args} 47510 8010)
 fault_rt(fault_signals ${_faults}/fault_signals.sh ${_args} 47511 8011 realtime)
-# bus faults: loss, delays, duplicates (udp://G:P?... on the executive's receive side),
-# hostile frames from a third node, error frames and bus-off
-set(_port 47520)
-set(_lcm 8020)
-foreach(scenario loss1 loss10 loss10_tolerant delay dup unknown baddlc badvalue errpassive busoff)
-  fault_rt(fault_bus_${scenario} ${_faults}/fault_bus.sh ${_args} ${_port} ${_lcm} ${scenario})
-  math(EXPR _port "${_port}+1")
-  math(EXPR _lcm "${_lcm}+1")
-endforeach()
 fault_rt(fault_cpu_stress ${_faults}/fault_stress.sh ${_args} 47540 8040)
 fault_rt(fault_lcm_commands ${_faults}/fault_lcm_commands.sh ${_args} 47541 8041)
+fault_rt(fault_loop_stall ${_faults}/fault_stall.sh ${_args} 47542 8042)
 set_tests_properties(${_rt_tests} PROPERTIES RUN_SERIAL TRUE TIMEOUT 240 PASS_REGULAR_EXPRESSION "PASS"
-  SKIP_RETURN_CODE 77)
+  FAIL_REGULAR_EXPRESSION "FAIL:" SKIP_RETURN_CODE 77 LABELS "realtime;fault")
 include(${PROJECT_SOURCE_DIR}/tests/vm/vm.cmake)

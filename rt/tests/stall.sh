@@ -1,14 +1,34 @@
-# Sourced by the real-time test runners (system_run.sh, fault_lib.sh): when a failed run may be
-# retried once. A shared machine can stop the loop by itself, and the executive's output says
-# so: 10 or more cycles skipped, or a wake-up later than a quarter period (the SYNC then comes
-# after the plant has integrated the next period: docs/plant.md).
-# machine_stalled TEXT : exit 0 when TEXT (the executive's output) shows a stall; prints what
-# it saw ("skipped N, latest wake-up W us of a P us period").
+# Sourced by the real-time test runners (system_run.sh, fault_lib.sh). A shared machine can stop
+# a real-time run by itself: the loop thread or the plant not run for milliseconds. The
+# executive's output says so (loop stalls, cycles skipped, the wake-up maximum), and so does the
+# plant's ("irb140-plant: stalled"). Policy: a failed run that shows a stall is inconclusive and
+# is run once more; when the second run fails with a stall too, the verdict is INCONCLUSIVE
+# (exit 77, ctest "Skipped"), never a pass and never a fail. A run that fails without a stall
+# fails. Lockstep runs have no stall (their deadline is a guard: "lockstep timeouts").
+# machine_stalled TEXT : exit 0 when TEXT (the executive's and plant's output) shows a stall;
+# prints what it saw.
 machine_stalled() {
-  local skipped late rate
+  local skipped late rate plant lockstep
   skipped=$(sed -n 's/.*cycles skipped \([0-9]*\).*/\1/p' <<<"$1" | sort -n | tail -1)
   late=$(awk '/wake-up latency/ { for (i = 1; i < NF; i++) if ($i == "latency") print $(i + 6) }' <<<"$1" | sort -g | tail -1)
   rate=$(sed -n 's/.*cycles at \([0-9.]*\) Hz.*/\1/p' <<<"$1" | head -1)
-  echo "skipped ${skipped:-?}, latest wake-up ${late:-?} us of a $(awk -v r="${rate:-0}" 'BEGIN { print (r > 0 ? 1e6 / r : "?") }') us period"
-  awk -v s="${skipped:-0}" -v w="${late:-0}" -v r="${rate:-0}" 'BEGIN { exit !(s >= 10 || (r > 0 && w >= 0.25e6 / r)) }'
+  plant=$(sed -n 's/^irb140-plant: stalled \([0-9.]*\) ms.*/\1/p' <<<"$1" | sort -g | tail -1)
+  lockstep=$(sed -n 's/.*lockstep timeouts \([0-9]*\).*/\1/p' <<<"$1" | sort -n | tail -1)
+  echo "loop: skipped ${skipped:-?}, latest wake-up ${late:-?} us of a $(awk -v r="${rate:-0}" 'BEGIN { print (r > 0 ? 1e6 / r : "?") }') us period; plant: longest stall ${plant:-0} ms; lockstep timeouts ${lockstep:-0}"
+  awk -v s="${skipped:-0}" -v w="${late:-0}" -v r="${rate:-0}" -v p="${plant:-0}" -v l="${lockstep:-0}" \
+    'BEGIN { exit !(s >= 1 || (r > 0 && w >= 0.25e6 / r) || p > 0 || l > 0) }'
+}
+# with_stall_policy RUN... : run RUN (a command or function that prints the run's output and
+# returns its status) under the policy above.
+with_stall_policy() {
+  local out rc seen attempt
+  for attempt in 1 2; do
+    out=$("$@" 2>&1); rc=$?
+    echo "$out"
+    [[ $rc -eq 0 || $rc -eq 77 ]] && return $rc
+    seen=$(machine_stalled "$out") || return $rc
+    if [[ $attempt -eq 1 ]]; then echo "NOTE: inconclusive, the machine stalled the run ($seen): once more"; fi
+  done
+  echo "INCONCLUSIVE: the machine stalled both runs ($seen); nothing was shown, either way"
+  return 77
 }

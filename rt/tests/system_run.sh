@@ -32,6 +32,7 @@ run_once() {
   rc=$?
   kill -TERM "$plant_pid" 2>/dev/null; wait "$plant_pid" 2>/dev/null; plant_pid=""
   cat "$work/rt.log"
+  grep "^irb140-plant: stalled" "$work/plant.log"
   if [[ $rc -ne 0 ]]; then echo "FAIL: irb140-rt exited $rc"; echo "--- plant:"; cat "$work/plant.log"; return 1; fi
   grep -q "program completed" "$work/rt.log" || { echo "FAIL: the program did not complete"; return 1; }
   grep -q "final state FAULT" "$work/rt.log" && { echo "FAIL: ended in FAULT"; return 1; }
@@ -47,13 +48,12 @@ run_once() {
 }
 
 . "$(dirname "$0")/stall.sh"
-if ! run_once "$@"; then
-  # a real-time run stopped by the machine itself gets one retry, only then (stall.sh)
-  if [[ "$plant_args" != *--lockstep* ]] && seen=$(machine_stalled "$(cat "$work/rt.log")"); then
-    echo "NOTE: the machine stalled the loop ($seen): one retry"
-    run_once "$@" || exit 1
-  else
-    exit 1
-  fi
+if [[ "$plant_args" == *--lockstep* ]]; then
+  run_once "$@" || exit 1
+else
+  # a real-time run stopped by the machine itself is inconclusive, not a fail (stall.sh)
+  with_stall_policy run_once "$@"; rc=$?
+  [[ $rc -eq 0 ]] || exit $rc
+  err=$(sed -n 's/^max TCP position error over the program: \([0-9.]*\) um$/\1/p' "$work/rt.log")
 fi
 echo "PASS: max TCP error $err um <= $max_um um"

@@ -120,6 +120,7 @@ typedef struct irb140_can_stats {
     uint64_t inject_dropped;    /**< frames the injection lost (a full hold queue included) */
     uint64_t inject_delayed;    /**< frames it held back for delay_us                       */
     uint64_t inject_duplicated; /**< frames it delivered twice                              */
+    uint64_t inject_held;       /**< frames it holds now (delayed or duplicates not yet due) */
 } irb140_can_stats;
 
 /** Opaque bus handle. */

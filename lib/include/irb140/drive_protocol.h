@@ -41,6 +41,11 @@ extern "C" {
 #define IRB140_COB_FEEDBACK 0x180u  /**< + node (TPDO1-like) */
 #define IRB140_COB_COMMAND 0x200u   /**< + node (RPDO1-like) */
 #define IRB140_COB_HEARTBEAT 0x700u /**< + node */
+/** CiA 301 TIME (TIME_OF_DAY, 6 bytes: ms after midnight in 28 bits, days since 1984-01-01
+    in 16). In lockstep the plant sends it after its answer to each SYNC, carrying the
+    simulated time: the executive's cycle ends there (docs/executive.md). */
+#define IRB140_COB_TIME 0x100u
+#define IRB140_LEN_TIME 6
 
 #define IRB140_LEN_SYNC 1
 #define IRB140_LEN_EMCY 8
@@ -146,6 +151,8 @@ int irb140_drive_encode_emcy(int node, const irb140_drive_emcy *emcy, irb140_can
                              const char **reason);
 int irb140_drive_encode_heartbeat(int node, uint8_t nmt_state, irb140_can_frame *frame,
                                   const char **reason);
+/** TIME of `t_s` s after 1984-01-01 00:00, rounded to the ms (0 <= t_s < 65536 days). */
+int irb140_drive_encode_time(double t_s, irb140_can_frame *frame, const char **reason);
 
 /*
  * Decoders: check the frame and fill the output; *node (may be NULL) receives the node id.
@@ -162,6 +169,8 @@ int irb140_drive_decode_emcy(const irb140_can_frame *frame, int *node, irb140_dr
                              const char **reason);
 int irb140_drive_decode_heartbeat(const irb140_can_frame *frame, int *node, uint8_t *nmt_state,
                                   const char **reason);
+/** TIME: *t_s = s after 1984-01-01 00:00 (ms resolution). */
+int irb140_drive_decode_time(const irb140_can_frame *frame, double *t_s, const char **reason);
 
 /** Static name of an EMCY code ("over-current", ...; "unknown" otherwise). */
 const char *irb140_drive_emcy_name(uint16_t code);

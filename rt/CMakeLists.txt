@@ -56,11 +56,11 @@ if(IRB140_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "error: --rate 4000 Hz does not fit CAN FD 1/5 Mbit/s.*at most 10[0-9][0-9] Hz")
   if(NOT IRB140_SANITIZE)
     # The whole thesis trajectory (commands, program, limits, telemetry) without one allocator
-    # call on the loop thread after its start.
+    # call on the loop thread after its start: alloc_run.sh exits 1 unless the program completed
+    # in at least duration x rate cycles with a count of 0 (the exit status is the check).
     add_test(NAME rt_loop_allocation_free
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/alloc_run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 47406 7906)
     set_tests_properties(rt_loop_allocation_free PROPERTIES TIMEOUT 120
-      PASS_REGULAR_EXPRESSION "loop thread allocator calls after start: 0\n"
       FAIL_REGULAR_EXPRESSION "loop thread allocator calls after start: [1-9]")
   endif()
   # Root is needed for the real-time setup only: --user leaves it before the first cycle.

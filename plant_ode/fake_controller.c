@@ -51,6 +51,7 @@ static double now_s(void)
 
 typedef struct fbset {
     irb140_drive_feedback fb[N + 1];
+    int seen[N + 1]; /* feedback frames of this SYNC per node */
     double q[N];
     int got;
 } fbset;
@@ -79,7 +80,12 @@ static int sync_cycle(fbset *s, double timeout)
         irb140_drive_feedback fb;
         if (irb140_drive_decode_feedback(&f, &node, &fb, NULL) == 0) {
             if (fb.sync_counter != g_counter) continue; /* a late answer to an earlier SYNC */
-            CHECK(s->fb[node].statusword == 0 || 1, "dup");
+            /* exactly one answer per drive and SYNC: a second one, or one from a node that is
+             * not a drive, would be counted as another drive's */
+            CHECK(node >= 1 && node <= N, "feedback from node %d, not a drive 1..%d", node, N);
+            CHECK(!s->seen[node], "a second feedback frame from node %d for SYNC counter %u", node,
+                  (unsigned)g_counter);
+            s->seen[node] = 1;
             s->fb[node] = fb;
             s->q[node - 1] = irb140_drive_position_of_encoder(&g_prof.joint[node - 1], fb.position);
             ++s->got;

@@ -13,7 +13,9 @@ target_compile_definitions(irb140 PRIVATE _POSIX_C_SOURCE=200809L)
 target_compile_options(irb140 PRIVATE -O3 -fno-math-errno)
 
 if(IRB140_BUILD_TESTS)
-  # Library code never prints: no object of the archive may reference stdout/stderr or printf.
+  # Library code never prints: no object of the archive may reference stdout/stderr, the
+  # printf/puts/perror family or their fortified __*_chk forms (scripts/check-lib-never-prints.sh
+  # lists the rule); the exit status is the check.
   add_test(NAME lib_never_prints
-    COMMAND sh -c "nm -u \"$1\" | grep -wE 'printf|puts|putchar|perror|stdout|stderr|vprintf' && exit 1 || exit 0" sh $<TARGET_FILE:irb140>)
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-lib-never-prints.sh $<TARGET_FILE:irb140>)
 endif()

@@ -29,3 +29,8 @@ foreach(src ${IRB140_TEST_SOURCES})
   set_tests_properties(${name} PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} TIMEOUT 300)
 endforeach()
 # Command-line tests of the tools are registered next to the tools (tools/CMakeLists.txt).
+
+# test_can_socketcan needs a vcan0 interface: without one it exits 77 and ctest reports it as
+# Skipped, not Passed. The error path without an interface (test_can_socketcan_missing) runs
+# everywhere; tests/vm/ runs test_can_socketcan with a vcan0.
+set_tests_properties(test_can_socketcan PROPERTIES SKIP_RETURN_CODE 77)

@@ -1,8 +1,10 @@
 /*
- * SocketCAN backend on vcan0. On a kernel without CAN (or without a vcan0 interface) the
- * bus tests are skipped with a message; the error path (missing interface -> IRB140_E_SYSTEM
- * with errno) is checked everywhere. To run them:
+ * SocketCAN backend on vcan0: send/receive with FD frames, kernel filters and own frames, batch
+ * receive. Needs a vcan0 interface; without one the program runs nothing and exits 77, which
+ * ctest reports as Skipped (SKIP_RETURN_CODE, tests/CMakeLists.txt). The error path without an
+ * interface is test_can_socketcan_missing, which runs everywhere. To run these:
  *   modprobe vcan && ip link add dev vcan0 type vcan && ip link set vcan0 mtu 72 up
+ * (tests/vm/ runs them in a VM with a kernel that has vcan.)
  */
 #define _GNU_SOURCE
 #include <errno.h>
@@ -11,14 +13,6 @@
 #include <time.h>
 #include "testutil.h"
 #include "irb140/can.h"
-
-static int have_vcan0(void)
-{
-    if (irb140_can_interface_exists("vcan0")) return 1;
-    print_message("SKIP: no vcan0 interface on this machine (kernel without CAN or vcan not "
-                  "set up): SocketCAN bus tests not run\n");
-    return 0;
-}
 
 static irb140_can_frame make(uint32_t id, int len, int fd)
 {
@@ -31,25 +25,9 @@ static irb140_can_frame make(uint32_t id, int len, int fd)
     return f;
 }
 
-static void test_missing_interface(void **state)
-{
-    (void)state;
-    irb140_can_bus *bus = (irb140_can_bus *)1;
-    errno = 0;
-    assert_int_equal(irb140_can_open(&bus, "irbcan_none9", NULL), IRB140_E_SYSTEM);
-    assert_int_equal(errno, ENODEV);
-    assert_null(bus);
-    if (!irb140_can_interface_exists("vcan0")) {
-        errno = 0;
-        assert_int_equal(irb140_can_open(&bus, "vcan0", NULL), IRB140_E_SYSTEM);
-        assert_true(errno != 0);
-    }
-}
-
 static void test_send_receive(void **state)
 {
     (void)state;
-    if (!have_vcan0()) { skip(); return; }
     irb140_can_bus *a, *b;
     irb140_can_options o = {.fd_frames = 1};
     assert_int_equal(irb140_can_open(&a, "vcan0", &o), 0);
@@ -82,7 +60,6 @@ static void test_send_receive(void **state)
 static void test_kernel_filters_and_own(void **state)
 {
     (void)state;
-    if (!have_vcan0()) { skip(); return; }
     irb140_can_bus *a, *b;
     irb140_can_options own = {.receive_own = 1};
     assert_int_equal(irb140_can_open(&a, "vcan0", &own), 0);
@@ -110,7 +87,6 @@ static void test_kernel_filters_and_own(void **state)
 static void test_batch(void **state)
 {
     (void)state;
-    if (!have_vcan0()) { skip(); return; }
     irb140_can_bus *a, *b;
     assert_int_equal(irb140_can_open(&a, "vcan0", NULL), 0);
     assert_int_equal(irb140_can_open(&b, "vcan0", NULL), 0);
@@ -132,8 +108,12 @@ static void test_batch(void **state)
 
 int main(void)
 {
+    if (!irb140_can_interface_exists("vcan0")) {
+        printf("SKIP: no vcan0 interface on this machine (kernel without CAN or vcan not set up): "
+               "SocketCAN bus tests not run\n");
+        return 77;
+    }
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_missing_interface),
         cmocka_unit_test(test_send_receive),
         cmocka_unit_test(test_kernel_filters_and_own),
         cmocka_unit_test(test_batch),

@@ -34,11 +34,11 @@ if ! /opt/bin/ip link add dev vcan0 type vcan || ! /opt/bin/ip link set vcan0 mt
 fi
 result "vcan0 ok mtu=$(cat /sys/class/net/vcan0/mtu)"
 
-# The SocketCAN unit test: must pass all its tests, none skipped.
+# The SocketCAN unit test: must pass all its (3) tests, none skipped (exit 77 = no vcan0).
 /opt/bin/test_can_socketcan >/tmp/unit.log 2>&1
 unit_rc=$?
 sed 's/^/unit: /' /tmp/unit.log
-if [ $unit_rc -eq 0 ] && grep -q 'PASSED.*\] 4 test' /tmp/unit.log && ! grep -q SKIP /tmp/unit.log; then
+if [ $unit_rc -eq 0 ] && grep -q 'PASSED.*\] 3 test' /tmp/unit.log && ! grep -q SKIP /tmp/unit.log; then
   result "socketcan_test=PASS"
 else
   result "socketcan_test=FAIL rc=$unit_rc"

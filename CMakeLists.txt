@@ -55,6 +55,16 @@ endif()
 if(IRB140_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+if(IRB140_BUILD_TESTS)
+  # Every gate can fail: no test passes on a pass expression its failure also prints
+  # (scripts/check-ctest-gates.py states the rule).
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME ctest_gates COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-ctest-gates.py
+             ${PROJECT_BINARY_DIR})
+    set_tests_properties(ctest_gates PROPERTIES LABELS unit)
+  endif()
+endif()
 
 # Installation: headers, libraries, daemons, tools, data; CMake package and pkg-config files
 include(cmake/install.cmake)

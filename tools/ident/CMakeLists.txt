@@ -27,10 +27,11 @@ if(IRB140_BUILD_TESTS)
   # synthetic logs (offline simulator, ideal drives: noise-free but for encoder quantisation)
   add_test(NAME ident.synth-ideal COMMAND irb140-ident synth -P ${_t}/excitation.yaml -o ${_w}/ideal.lcm)
   set_tests_properties(ident.synth-ideal PROPERTIES FIXTURES_SETUP ident_ideal)
-  # base parameters within 0.5 % of the truth; every link physically consistent (the model is validated on save)
+  # base parameters within 0.5 % of the truth; every link physically consistent (the model is validated on save);
+  # the exit status is the check
   add_test(NAME ident.recovery-ideal COMMAND sh -c "rm -f \"$2\" && \"$1\" identify \"$3\" --truth-model \"$4\" --max-base-error 0.5 -o \"$2\" --csv \"$2.csv\" && test -s \"$2\""
            sh ${_id} ${_w}/ideal-identified.yaml ${_w}/ideal.lcm ${_m}/irb140.yaml)
-  set_tests_properties(ident.recovery-ideal PROPERTIES FIXTURES_REQUIRED ident_ideal PASS_REGULAR_EXPRESSION "time per stage")
+  set_tests_properties(ident.recovery-ideal PROPERTIES FIXTURES_REQUIRED ident_ideal)
   # the identified model reproduces the torques of a second trajectory: mean relative error of
   # the filtered torque prediction <= 0.5 %. The bound: the torque is linear in the base
   # parameters (tau = Y beta) and ident.recovery-ideal holds every base parameter within 0.5 %
@@ -63,7 +64,7 @@ if(IRB140_BUILD_TESTS)
   # the optimiser writes a program that the trajectory check accepts
   add_test(NAME ident.excite COMMAND irb140-ident excite --out ${_w}/excite-test.yaml --starts 1 --iterations 5
            -d ${_m}/irb140-drives.yaml -p realistic)
-  set_tests_properties(ident.excite PROPERTIES PASS_REGULAR_EXPRESSION "condition number")
+  set_tests_properties(ident.excite PROPERTIES PASS_REGULAR_EXPRESSION "irb140-ident excite: .*condition number")
   # realistic profile, offline: CTC with the nominal model + datasheet armature moves every
   # joint (the nominal model alone cannot move the wrist); the identified model's raw torque
   # prediction on a second trajectory is within 1.2x the injected current-noise floor
@@ -77,10 +78,10 @@ if(IRB140_BUILD_TESTS)
   set_tests_properties(ident.synth-realistic ident.synth-realistic-val PROPERTIES FIXTURES_REQUIRED ident_prior
                        FIXTURES_SETUP ident_realistic)
   add_test(NAME ident.identify-realistic
-           COMMAND sh -c "rm -f \"$2\" && \"$1\" identify \"$3\" -d \"$4/irb140-drives.yaml\" -p realistic -m \"$5\" -o \"$2\" --truth-model \"$4/irb140.yaml\" --truth-drives \"$4/irb140-drives.yaml\" --truth-profile realistic && test -s \"$2\""
+           COMMAND sh -c "rm -f \"$2\" && \"$1\" identify \"$3\" -d \"$4/irb140-drives.yaml\" -p realistic -m \"$5\" -o \"$2\" --truth-model \"$4/irb140.yaml\" --truth-drives \"$4/irb140-drives.yaml\" --truth-profile realistic && test -s \"$2\" && echo model-file-ok"
            sh ${_id} ${_w}/realistic-identified.yaml ${_w}/realistic.lcm ${_m} ${_w}/prior-realistic.yaml)
   set_tests_properties(ident.identify-realistic PROPERTIES FIXTURES_REQUIRED "ident_prior;ident_realistic"
-                       FIXTURES_SETUP ident_realistic_model PASS_REGULAR_EXPRESSION "equations kept \\(joints: [1-9][0-9]+ [1-9][0-9]+ [1-9][0-9]+ [1-9][0-9]+ [1-9][0-9]+ [1-9][0-9]+\\).*model written")
+                       FIXTURES_SETUP ident_realistic_model PASS_REGULAR_EXPRESSION "equations kept \\(joints: [1-9][0-9]+ [1-9][0-9]+ [1-9][0-9]+ [1-9][0-9]+ [1-9][0-9]+ [1-9][0-9]+\\).*model written.*model-file-ok")
   add_test(NAME ident.noise-floor-realistic
            COMMAND irb140-ident validate ${_w}/realistic-val.lcm --model ${_w}/realistic-identified.yaml ${_dr}
                    --noise-drives ${_m}/irb140-drives.yaml --noise-profile realistic --max-noise-ratio 1.2)
@@ -105,7 +106,7 @@ if(IRB140_BUILD_TESTS)
     "--max-noise-ratio does not apply to the identify command: it sets validate's gate against the noise floor \\(validate only\\)"
     identify ${_w}/ideal.lcm --max-noise-ratio 1.2)
   ident_refused(out-on-validate
-    "--out does not apply to the validate command: it sets the file the command writes; validate writes none"
+    "--out does not apply to the validate command: it sets the file the command writes"
     validate ${_w}/ideal-val.lcm --model ${_m}/irb140.yaml -o ${_w}/refused.yaml)
   ident_refused(omega-without-ctc
     "--omega needs --controller ctc \\(synth command\\)"

@@ -10,9 +10,11 @@ if(IRB140_BUILD_TESTS)
   add_test(NAME kin_fk_home COMMAND ${kin} fk 0 0 0 0 0 0)
   set_tests_properties(kin_fk_home PROPERTIES PASS_REGULAR_EXPRESSION
     "pose +0\\.515000000 +0\\.000000000 +0\\.712000000 +0\\.707106781 +0\\.000000000 +0\\.707106781 +0\\.000000000")
-  # RobotStudio test 1 of the reference, flange position in m.
-  add_test(NAME kin_fk_robotstudio COMMAND ${kin} fk 28.79 -34.07 19.54 7.62 38.93 56.38)
-  set_tests_properties(kin_fk_robotstudio PROPERTIES PASS_REGULAR_EXPRESSION
+  # The thesis' MATLAB FK for its RobotStudio test configuration 1, flange position in m
+  # (RobotStudio itself agreed with it to about the fifth decimal; its values are in the
+  # thesis' figures).
+  add_test(NAME kin_fk_thesis_robotstudio_test1 COMMAND ${kin} fk 28.79 -34.07 19.54 7.62 38.93 56.38)
+  set_tests_properties(kin_fk_thesis_robotstudio_test1 PROPERTIES PASS_REGULAR_EXPRESSION
     "pose +0\\.256169021 +0\\.146951811 +0\\.719041733")
   # The thesis' wrist-flip alternative for test 3 is among the IK solutions of test 3's pose.
   add_test(NAME kin_ik_test3 COMMAND ${kin} ik 0.651650430407853 -0.143535605813641 0.481847014812847
@@ -32,8 +34,8 @@ if(IRB140_BUILD_TESTS)
   endforeach()
   add_test(NAME kin_bad_number_message COMMAND ${kin} fk 0 0 abc 0 0 0)
   set_tests_properties(kin_bad_number_message PROPERTIES PASS_REGULAR_EXPRESSION "joint 3: 'abc' is not a number")
+  # the dyn command runs (exit status; the values are the unit tests' test_dynamics)
   add_test(NAME kin_dyn COMMAND ${kin} dyn 0 0 0 0 0 0)
-  set_tests_properties(kin_dyn PROPERTIES PASS_REGULAR_EXPRESSION "G +")
   add_test(NAME kin_jacobian COMMAND ${kin} jacobian 10 20 30 40 50 60)
   set_tests_properties(kin_jacobian PROPERTIES PASS_REGULAR_EXPRESSION "J, rows vx vy vz wx wy wz .* \\(6x6, row-major\\).*Jp, rows x y z a b c d \\(7x6, row-major\\)")
   # URDF export checked with Pinocchio (PyPI pin) against the library at 100 random states.

@@ -19,5 +19,5 @@ if(IRB140_BUILD_TESTS)
   set_tests_properties(irb140-sim.bad-option irb140-sim.missing-program irb140-sim.bad-omega
                        PROPERTIES WILL_FAIL TRUE)
   set_tests_properties(irb140-sim.help PROPERTIES PASS_REGULAR_EXPRESSION "Examples:")
-  set_tests_properties(irb140-sim.search PROPERTIES PASS_REGULAR_EXPRESSION "best")
+  set_tests_properties(irb140-sim.search PROPERTIES PASS_REGULAR_EXPRESSION "best 1: ")
 endif()

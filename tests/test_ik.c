@@ -1,7 +1,8 @@
 /*
  * Closed-form inverse kinematics: round trips through the forward kinematics, the thesis'
- * RobotStudio poses and alternative configurations, singular and unreachable poses,
- * joint limits, configuration labels, the nearest solution, polish and argument checks.
+ * MATLAB poses for its RobotStudio test configurations and the alternative configurations,
+ * singular and unreachable poses, joint limits, configuration labels, the nearest solution,
+ * polish and argument checks.
  */
 #include <stdio.h>
 #include <string.h>
@@ -156,11 +157,13 @@ static void test_ik_random_round_trip(void **state)
     assert_true(skipped <= 5);
 }
 
-/* RobotStudio validation data of the reference (flange, L_h = 0), as printed there. */
+/* The thesis' MATLAB forward kinematics for its three RobotStudio test configurations (flange,
+ * L_h = 0), as printed there; RobotStudio itself agreed only to about the fifth decimal (its
+ * values are in the thesis' figures). */
 static const struct {
     double q_deg[6];
     double pose[7];
-} robotstudio[] = {
+} thesis_rs[] = {
     {{28.79, -34.07, 19.54, 7.62, 38.93, 56.38},
      {0.256169020979862, 0.146951811198975, 0.719041733432580, 0.355266700974361,
       0.220219321995462, 0.809549214980808, 0.412212433003434}},
@@ -178,7 +181,7 @@ static const double thesis_alt[2][6] = {
     {-16.150, 34.640, -9.110, -66.890, -46.530, 107.330},
 };
 
-static void test_ik_robotstudio(void **state)
+static void test_ik_thesis_robotstudio_configs(void **state)
 {
     (void)state;
     irb140_model m;
@@ -188,12 +191,12 @@ static void test_ik_robotstudio(void **state)
     for (int c = 0; c < 3; ++c) {
         irb140_ik_result res, filtered;
         irb140_transform T;
-        irb140_transform_from_pose(robotstudio[c].pose, &T);
-        assert_int_equal(irb140_ik_pose(&m, robotstudio[c].pose, &keep, &res), IRB140_OK);
-        assert_int_equal(irb140_ik_pose(&m, robotstudio[c].pose, NULL, &filtered), IRB140_OK);
+        irb140_transform_from_pose(thesis_rs[c].pose, &T);
+        assert_int_equal(irb140_ik_pose(&m, thesis_rs[c].pose, &keep, &res), IRB140_OK);
+        assert_int_equal(irb140_ik_pose(&m, thesis_rs[c].pose, NULL, &filtered), IRB140_OK);
         assert_reproduces(&m, &res, &T, 1e-10);
         double q[6];
-        for (int i = 0; i < 6; ++i) q[i] = robotstudio[c].q_deg[i] * TEST_DEG;
+        for (int i = 0; i < 6; ++i) q[i] = thesis_rs[c].q_deg[i] * TEST_DEG;
         /* the printed pose has 15 decimals: the angles come back to far better than 1e-3° */
         const int k = find_solution(&res, q, 1e-6 * TEST_DEG);
         assert_true(k >= 0);
@@ -735,7 +738,7 @@ static void test_ik_configuration_labels(void **state)
     irb140_model_reference(&m);
     irb140_ik_solution lab;
     double q[6];
-    for (int i = 0; i < 6; ++i) q[i] = robotstudio[1].q_deg[i] * TEST_DEG;
+    for (int i = 0; i < 6; ++i) q[i] = thesis_rs[1].q_deg[i] * TEST_DEG;
     assert_int_equal(irb140_ik_configuration(&m, q, &lab), IRB140_OK);
     /* test 2 reaches over the top: wrist centre behind axis 1, elbow down */
     assert_int_equal(lab.shoulder, -1);
@@ -746,7 +749,7 @@ static void test_ik_configuration_labels(void **state)
     assert_int_equal(lab.cf6, -1);
     assert_int_equal(lab.within_limits, 1);
     assert_int_equal(lab.singular, 0);
-    for (int i = 0; i < 6; ++i) q[i] = robotstudio[0].q_deg[i] * TEST_DEG;
+    for (int i = 0; i < 6; ++i) q[i] = thesis_rs[0].q_deg[i] * TEST_DEG;
     assert_int_equal(irb140_ik_configuration(&m, q, &lab), IRB140_OK);
     assert_int_equal(lab.shoulder, 1);
     assert_int_equal(lab.elbow, 1);
@@ -763,7 +766,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_ik_random_round_trip),
-        cmocka_unit_test(test_ik_robotstudio),
+        cmocka_unit_test(test_ik_thesis_robotstudio_configs),
         cmocka_unit_test(test_ik_home_singular),
         cmocka_unit_test(test_ik_elbow_singular),
         cmocka_unit_test(test_ik_shoulder_singular),

@@ -8,8 +8,10 @@ typedef struct fk_case {
     double quat[4];
 } fk_case;
 
-/* RobotStudio validation data of the reference (flange, L_h = 0). */
-static const fk_case robotstudio[] = {
+/* The thesis' MATLAB forward kinematics for its three RobotStudio test configurations (flange,
+ * L_h = 0), as printed there. RobotStudio itself agreed with them only to about the fifth
+ * decimal (its values are in the thesis' figures): these are MATLAB's numbers, not RobotStudio's. */
+static const fk_case thesis_rs[] = {
     {{28.79, -34.07, 19.54, 7.62, 38.93, 56.38},
      {0.256169020979862, 0.146951811198975, 0.719041733432580},
      {0.355266700974361, 0.220219321995462, 0.809549214980808, 0.412212433003434}},
@@ -21,18 +23,18 @@ static const fk_case robotstudio[] = {
      {0.542604000206256, 0.158528784053503, 0.703280404944469, 0.431098823482308}},
 };
 
-static void test_fk_robotstudio(void **state)
+static void test_fk_thesis_robotstudio_configs(void **state)
 {
     (void)state;
     irb140_model m;
     irb140_data d;
     irb140_model_reference(&m);
-    for (size_t c = 0; c < sizeof robotstudio / sizeof robotstudio[0]; ++c) {
+    for (size_t c = 0; c < sizeof thesis_rs / sizeof thesis_rs[0]; ++c) {
         double q[6], pose[7];
-        for (int i = 0; i < 6; ++i) q[i] = robotstudio[c].q_deg[i] * TEST_DEG;
+        for (int i = 0; i < 6; ++i) q[i] = thesis_rs[c].q_deg[i] * TEST_DEG;
         assert_int_equal(irb140_fk_pose(&m, &d, q, pose), IRB140_OK);
-        test_assert_near_vec(pose, robotstudio[c].p, 3, 1e-9, "position");
-        test_assert_quat_near(pose + 3, robotstudio[c].quat, 1e-9, "quaternion");
+        test_assert_near_vec(pose, thesis_rs[c].p, 3, 1e-9, "position");
+        test_assert_quat_near(pose + 3, thesis_rs[c].quat, 1e-9, "quaternion");
     }
 }
 
@@ -249,7 +251,7 @@ static void test_kinematics_nonfinite(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_fk_robotstudio),
+        cmocka_unit_test(test_fk_thesis_robotstudio_configs),
         cmocka_unit_test(test_fk_home),
         cmocka_unit_test(test_fk_tool_offset),
         cmocka_unit_test(test_quaternion_round_trip),

@@ -1,5 +1,6 @@
 /*
- * irb140-kin demo: the core library on its reference data — FK at the RobotStudio poses,
+ * irb140-kin demo: the core library on its reference data — FK at the thesis' RobotStudio test
+ * configurations (the thesis' MATLAB values; RobotStudio agreed to about the fifth decimal),
  * every IK solution of one of them, dynamics cross-checks — each with a pass/fail verdict.
  */
 #include <math.h>
@@ -10,7 +11,7 @@
 
 static const struct {
     double q[6], p[3], quat[4];
-} robotstudio[3] = {
+} thesis_rs[3] = {
     {{28.79, -34.07, 19.54, 7.62, 38.93, 56.38},
      {0.256169020979862, 0.146951811198975, 0.719041733432580},
      {0.355266700974361, 0.220219321995462, 0.809549214980808, 0.412212433003434}},
@@ -48,24 +49,24 @@ int cmd_demo(const kin_options *opt, int argc, char **argv)
            m.link[0].body.mass + m.link[1].body.mass + m.link[2].body.mass + m.link[3].body.mass +
                m.link[4].body.mass + m.link[5].body.mass);
 
-    printf("Forward kinematics against RobotStudio (reference section 2):\n");
+    printf("Forward kinematics against the thesis' MATLAB values for its RobotStudio test configurations:\n");
     for (int t = 0; t < 3; ++t) {
         double q[6], pose[7];
-        for (int i = 0; i < 6; ++i) q[i] = robotstudio[t].q[i] * DEG;
+        for (int i = 0; i < 6; ++i) q[i] = thesis_rs[t].q[i] * DEG;
         irb140_fk_pose(&m, &d, q, pose);
         double ep = 0.0;
-        for (int k = 0; k < 3; ++k) ep = fmax(ep, fabs(pose[k] - robotstudio[t].p[k]));
+        for (int k = 0; k < 3; ++k) ep = fmax(ep, fabs(pose[k] - thesis_rs[t].p[k]));
         char what[80];
         snprintf(what, sizeof what, "test %d: position error [m]", t + 1);
         failures += verdict(what, ep, 1e-9);
         snprintf(what, sizeof what, "test %d: orientation error [rad]", t + 1);
-        failures += verdict(what, irb140_quat_angle(pose + 3, robotstudio[t].quat), 1e-8);
+        failures += verdict(what, irb140_quat_angle(pose + 3, thesis_rs[t].quat), 1e-8);
     }
 
     printf("\nInverse kinematics of test 2's pose: every solution inside the limits\n");
     {
         double q[6];
-        for (int i = 0; i < 6; ++i) q[i] = robotstudio[1].q[i] * DEG;
+        for (int i = 0; i < 6; ++i) q[i] = thesis_rs[1].q[i] * DEG;
         irb140_transform T;
         irb140_fk(&m, &d, q, &T);
         irb140_ik_options o;
@@ -90,7 +91,7 @@ int cmd_demo(const kin_options *opt, int argc, char **argv)
                 nearest = fmin(nearest, dist);
             }
             failures += verdict("worst position error of the solutions [m]", worst, 1e-10);
-            failures += verdict("the RobotStudio configuration is among them [rad]", nearest, 1e-9);
+            failures += verdict("the test configuration is among them [rad]", nearest, 1e-9);
         }
     }
 

@@ -28,7 +28,7 @@ while [ $# -gt 0 ]; do
     case $1 in
     --short) SHORT=1; shift ;;
     --port-base) PORT_BASE=$2; shift 2 ;;
-    -h|--help) sed -n '2,26p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
     -*) echo "identify.sh: unknown option $1" >&2; exit 2 ;;
     *) break ;;
     esac

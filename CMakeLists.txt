@@ -38,6 +38,8 @@ pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 
 if(IRB140_BUILD_TESTS)
   enable_testing()
+  include(cmake/test_labels.cmake)
+  cmake_language(DEFER CALL irb140_label_tests)
   pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 endif()
 

@@ -1,3 +1,6 @@
+if(COMMAND irb140_label_tests)
+  cmake_language(DEFER CALL irb140_label_tests) # ctest labels (cmake/test_labels.cmake)
+endif()
 # The core library: one algorithm per file under src/, public C99 headers under include/irb140/.
 file(GLOB IRB140_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c
                                                ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)

@@ -1,3 +1,6 @@
+if(COMMAND irb140_label_tests)
+  cmake_language(DEFER CALL irb140_label_tests) # ctest labels (cmake/test_labels.cmake)
+endif()
 # The ODE plant daemon irb140-plant and its tests (docs/plant.md).
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 

@@ -1,3 +1,6 @@
+if(COMMAND irb140_label_tests)
+  cmake_language(DEFER CALL irb140_label_tests) # ctest labels (cmake/test_labels.cmake)
+endif()
 # The real-time control executive irb140-rt (docs/executive.md).
 add_library(irb140_rt_core STATIC lifecycle.c timing_stats.c rt_setup.c drive_bus.c executive.c rt_loop.c
             rt_summary.c)
@@ -31,19 +34,24 @@ if(IRB140_BUILD_TESTS)
   # user-space bus port and LCM port so that ctest -j works. Thresholds catch real regressions
   # (a sign error in C q̇ gives hundreds of µm; see docs/results.md for the measured figures).
   set(sys ${CMAKE_CURRENT_SOURCE_DIR}/tests/system_run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  add_test(NAME rt_thesis_ctc_lockstep COMMAND ${sys} 47401 7901 5 "--lockstep" -- --lockstep)
-  add_test(NAME rt_thesis_pid_lockstep COMMAND ${sys} 47402 7902 1200 "--lockstep" -- --lockstep --controller pid)
+  add_test(NAME rt_thesis_ctc_lockstep COMMAND ${sys} 47401 7901 3.3 "--lockstep" -- --lockstep)
+  add_test(NAME rt_thesis_pid_lockstep COMMAND ${sys} 47402 7902 1000 "--lockstep" -- --lockstep --controller pid)
   # Real time on a shared machine: run alone, ask for SCHED_FIFO (refused → a warning), and
-  # allow the scheduler's pauses a few more cycles before the feedback watchdog trips.
-  # (the plant's periods are locked to SYNC: a real-time run is as exact as lockstep, 2.772 um,
-  # unless the machine stalls the loop)
-  add_test(NAME rt_thesis_ctc_realtime COMMAND ${sys} 47403 7903 50 "--watchdog 500" -- --priority 80 --missing-limit 20)
+  # allow the scheduler's pauses a few more cycles before the feedback watchdog trips. The
+  # plant's periods are locked to SYNC: a real-time run gives the lockstep figure (2.772 um
+  # CTC, 956.4 um PID) when nothing is late, up to 4.5 um CTC measured with frames carried
+  # forward across the machine's jitter; the bounds allow 4x that for CTC and 15 % for PID
+  # (a stale state used as is gives 400-830 um, a sign error in C q̇ hundreds). A machine stall
+  # makes a run inconclusive (stall.sh: ctest "Skipped").
+  add_test(NAME rt_thesis_ctc_realtime COMMAND ${sys} 47403 7903 20 "--watchdog 500" -- --priority 80 --missing-limit 20)
   # the same with the spin before each deadline (system_run.sh: no cycle starts before its deadline)
-  add_test(NAME rt_thesis_ctc_realtime_wake_early COMMAND ${sys} 47409 7909 50 "--watchdog 500" -- --priority 80 --missing-limit 20 --wake-early 50)
-  set_tests_properties(rt_thesis_ctc_realtime_wake_early PROPERTIES RUN_SERIAL TRUE TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS")
-  set_tests_properties(rt_thesis_ctc_realtime PROPERTIES RUN_SERIAL TRUE)
-  add_test(NAME rt_thesis_pid_realtime COMMAND ${sys} 47405 7905 5000 "--watchdog 500" -- --controller pid --priority 80 --missing-limit 20)
-  set_tests_properties(rt_thesis_pid_realtime PROPERTIES RUN_SERIAL TRUE TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS")
+  add_test(NAME rt_thesis_ctc_realtime_wake_early COMMAND ${sys} 47409 7909 20 "--watchdog 500" -- --priority 80 --missing-limit 20 --wake-early 50)
+  add_test(NAME rt_thesis_pid_realtime COMMAND ${sys} 47405 7905 1100 "--watchdog 500" -- --controller pid --priority 80 --missing-limit 20)
+  set_tests_properties(rt_thesis_ctc_realtime rt_thesis_ctc_realtime_wake_early rt_thesis_pid_realtime PROPERTIES
+    RUN_SERIAL TRUE TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL:" SKIP_RETURN_CODE 77
+    LABELS realtime)
+  set_tests_properties(rt_thesis_ctc_lockstep rt_thesis_pid_lockstep PROPERTIES
+    PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL:" LABELS system)
   add_test(NAME rt_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/commands.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 47404 7904)
   set_tests_properties(rt_commands PROPERTIES RUN_SERIAL TRUE)
   # The bus-load check refuses a rate the configured bus cannot carry, and says why.

@@ -358,10 +358,9 @@ static void account_move(executive *ex, const double *qd)
     if (ex->cst.saturated) s->saturated_cycles++;
 }
 
-void exec_note_stall(executive *ex, double seconds)
+void exec_note_stall(executive *ex, double seconds, int move)
 {
     exec_stalls *st = &ex->stalls;
-    const int move = ex->rec.move;
     st->count++;
     st->total += seconds;
     if (seconds > st->longest) {

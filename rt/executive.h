@@ -172,9 +172,9 @@ void exec_apply_command(executive *ex, const exec_command *cmd);
  */
 void exec_skip_cycles(executive *ex, int64_t cycles);
 
-/* The loop was held `seconds` past a deadline this cycle: count it, and against the move
-   running (its figures are then the machine's, not the controller's). */
-void exec_note_stall(executive *ex, double seconds);
+/* The loop was held `seconds` past a deadline this cycle: count it, and against `move`, the
+   move running when the stall began (its figures are then the machine's, not the controller's). */
+void exec_note_stall(executive *ex, double seconds, int move);
 
 /* Disable the drives in this cycle's write (shutdown path). */
 void exec_request_disable(executive *ex);

@@ -116,6 +116,7 @@ int rt_loop_run(rt_loop *loop)
         const int64_t deadline = ex->p.lockstep ? wake + (int64_t)ex->p.lockstep_timeout_us * 1000
                                                 : next + (int64_t)(ex->p.feedback_fraction * (double)period);
         int64_t io = 0, compute = 0;
+        const int move_before = ex->rec.move; /* the move a stall that ends in this cycle hit */
         int fresh = exec_cycle(ex, deadline, &io, &compute);
         if (fresh < 0) {
             rc = fresh;
@@ -129,7 +130,7 @@ int rt_loop_run(rt_loop *loop)
         if (!ex->p.lockstep) {
             /* a stall: this cycle woke up, or ended, a quarter period or more past its deadline */
             const int64_t held = (wake - next > end - next - period) ? wake - next : end - next - period;
-            if (held * 4 >= period) exec_note_stall(ex, (double)held / 1e9);
+            if (held * 4 >= period) exec_note_stall(ex, (double)held / 1e9, move_before);
             next += period;
             if (end > next) {
                 /* overrun: skip to the first deadline still ahead */

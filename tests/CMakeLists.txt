@@ -1,3 +1,6 @@
+if(COMMAND irb140_label_tests)
+  cmake_language(DEFER CALL irb140_label_tests) # ctest labels (cmake/test_labels.cmake)
+endif()
 # Every tests/test_*.c is one CMocka program and one ctest test of the same name.
 #
 # Tests that use the network get their own ports so that ctest -j never mixes them

@@ -43,7 +43,8 @@ static int run(const char *rx_spec, const char *tx_spec, int n, int *seq)
         irb140_can_frame f = k < 2 * n && k % 2 == 0 ? frame(0x100, k / 2) : frame(0x200, k);
         assert_int_equal(irb140_can_send(tx, &f), 0);
         irb140_can_frame r;
-        while (irb140_can_receive(rx, &r, 2000) == 0) {
+        /* loopback delivers in sendto: only held frames need a wait, at the end */
+        while (irb140_can_receive(rx, &r, k >= 2 * n ? 2000 : 0) == 0) {
             if (seq) seq[got] = r.data[0] | r.data[1] << 8;
             ++got;
         }

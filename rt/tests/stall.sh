@@ -24,9 +24,12 @@ with_stall_policy() {
   local out rc seen attempt
   for attempt in 1 2; do
     out=$("$@" 2>&1); rc=$?
-    echo "$out"
-    [[ $rc -eq 0 || $rc -eq 77 ]] && return $rc
-    seen=$(machine_stalled "$out") || return $rc
+    if [[ $rc -eq 0 || $rc -eq 77 ]] || ! seen=$(machine_stalled "$out"); then
+      echo "$out"
+      return $rc
+    fi
+    # a stalled run's verdict does not count: its FAIL lines are shown as what they are
+    sed 's/^FAIL:/failed in a stalled run:/' <<<"$out"
     if [[ $attempt -eq 1 ]]; then echo "NOTE: inconclusive, the machine stalled the run ($seen): once more"; fi
   done
   echo "INCONCLUSIVE: the machine stalled both runs ($seen); nothing was shown, either way"

@@ -29,6 +29,11 @@ int main(void)
         irb140_drive_encode_sync(counter, &f);
         snprintf(sig, sizeof sig, "\"SyncCounter\": %u", counter);
         dump(&f, sig);
+        /* TIME (CiA 301 TIME_OF_DAY): whole ms, days 0..65535 */
+        const unsigned days = next() % 65536u, ms = next() % 86400000u;
+        if (irb140_drive_encode_time((double)days * 86400.0 + ms / 1000.0, &f, NULL)) return 1;
+        snprintf(sig, sizeof sig, "\"Milliseconds\": %u, \"Days\": %u", ms, days);
+        dump(&f, sig);
         for (int node = 1; node <= 6; ++node) {
             irb140_drive_command c = {(uint16_t)(next() & IRB140_CW_VALID_MASK),
                                       ((double)(next() % 20000001) - 10000000) * 1e-4, counter};

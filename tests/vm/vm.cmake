@@ -6,4 +6,4 @@ if(NOT IRB140_BUILD_TESTS)
 endif()
 add_test(NAME vm_socketcan
   COMMAND ${PROJECT_SOURCE_DIR}/tests/vm/run-vm-test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(vm_socketcan PROPERTIES RUN_SERIAL TRUE TIMEOUT 900 SKIP_RETURN_CODE 77)
+set_tests_properties(vm_socketcan PROPERTIES RUN_SERIAL TRUE TIMEOUT 900 SKIP_RETURN_CODE 77 LABELS vm)

@@ -1,3 +1,6 @@
+if(COMMAND irb140_label_tests)
+  cmake_language(DEFER CALL irb140_label_tests) # ctest labels (cmake/test_labels.cmake)
+endif()
 # irb140-ident: identification of the dynamic parameters (docs/identification.md).
 # The only part of the project that links Ceres.
 find_package(Ceres REQUIRED)

@@ -1,3 +1,6 @@
+if(COMMAND irb140_label_tests)
+  cmake_language(DEFER CALL irb140_label_tests) # ctest labels (cmake/test_labels.cmake)
+endif()
 # irb140-kin: kinematics and dynamics of a model from the command line.
 add_executable(irb140-kin main.c cli_common.c cmd_fk.c cmd_ik.c cmd_jacobian.c cmd_dyn.c cmd_demo.c cmd_urdf.c)
 target_link_libraries(irb140-kin PRIVATE irb140 m)

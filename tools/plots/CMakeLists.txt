@@ -1,3 +1,6 @@
+if(COMMAND irb140_label_tests)
+  cmake_language(DEFER CALL irb140_label_tests) # ctest labels (cmake/test_labels.cmake)
+endif()
 # irb140-plots: the thesis' figures and CSV export from LCM logs (docs/monitoring.md).
 # Python (matplotlib, lcm) in the build's venv, created on first use by tools/plots/setup-venv.sh.
 if(NOT TARGET irb140_lcm)

@@ -1,3 +1,6 @@
+if(COMMAND irb140_label_tests)
+  cmake_language(DEFER CALL irb140_label_tests) # ctest labels (cmake/test_labels.cmake)
+endif()
 # irb140-sim: offline closed-loop simulator (trajectory program + controller + plant).
 add_executable(irb140-sim main.c sim_run.c gain_search.c)
 target_link_libraries(irb140-sim PRIVATE irb140 m)

@@ -1,3 +1,6 @@
+if(COMMAND irb140_label_tests)
+  cmake_language(DEFER CALL irb140_label_tests) # ctest labels (cmake/test_labels.cmake)
+endif()
 # lcm-spy with the project's types (docs/monitoring.md): lcm-gen --java of every LCM type,
 # compiled against Debian's lcm.jar (liblcm-java) into irb140_lcmtypes.jar; irb140-spy-gui
 # starts lcm-spy with it. Skipped (with a note) when Java or lcm.jar is missing.

@@ -1,3 +1,6 @@
+if(COMMAND irb140_label_tests)
+  cmake_language(DEFER CALL irb140_label_tests) # ctest labels (cmake/test_labels.cmake)
+endif()
 # irb140-top: lcm-spy-style terminal monitor of a run (docs/monitoring.md).
 if(NOT TARGET irb140_lcm)
   return()

@@ -39,15 +39,15 @@ if(IRB140_BUILD_TESTS)
   # Real time on a shared machine: run alone, ask for SCHED_FIFO (refused → a warning), and
   # allow the scheduler's pauses a few more cycles before the feedback watchdog trips. The
   # plant's periods are locked to SYNC: a real-time run gives the lockstep figure (2.772 um
-  # CTC, 956.4 um PID) when nothing is late, up to 4.5 um CTC measured with frames carried
-  # forward across the machine's jitter; the bounds allow 4x that for CTC and 15 % for PID
+  # CTC) when nothing is late, up to 4.5 um measured with frames carried forward across the
+  # machine's jitter; the bound allows 4x that
   # (a stale state used as is gives 400-830 um, a sign error in C q̇ hundreds). A machine stall
   # makes a run inconclusive (stall.sh: ctest "Skipped").
   add_test(NAME rt_thesis_ctc_realtime COMMAND ${sys} 47403 7903 20 "--watchdog 500" -- --priority 80 --missing-limit 20)
   # the same with the spin before each deadline (system_run.sh: no cycle starts before its deadline)
   add_test(NAME rt_thesis_ctc_realtime_wake_early COMMAND ${sys} 47409 7909 20 "--watchdog 500" -- --priority 80 --missing-limit 20 --wake-early 50)
-  add_test(NAME rt_thesis_pid_realtime COMMAND ${sys} 47405 7905 1100 "--watchdog 500" -- --controller pid --priority 80 --missing-limit 20)
-  set_tests_properties(rt_thesis_ctc_realtime rt_thesis_ctc_realtime_wake_early rt_thesis_pid_realtime PROPERTIES
+  # (PID runs in lockstep only: in real time it would check nothing the CTC runs do not)
+  set_tests_properties(rt_thesis_ctc_realtime rt_thesis_ctc_realtime_wake_early PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL:" SKIP_RETURN_CODE 77
     LABELS realtime)
   set_tests_properties(rt_thesis_ctc_lockstep rt_thesis_pid_lockstep PROPERTIES

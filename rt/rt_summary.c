@@ -59,7 +59,7 @@ static void row(FILE *out, const char *name, const timing_stats *s)
 
 void summary_print_loop(FILE *out, const executive *ex, const loop_window *t)
 {
-    fprintf(out, "\nLoop statistics over %.1f s (%lld cycles at %g Hz%s):\n", t->seconds, (long long)t->cycles,
+    fprintf(out, "\nLoop statistics over %.3f s (%lld cycles at %g Hz%s):\n", t->seconds, (long long)t->cycles,
             ex->p.rate_hz, ex->p.lockstep ? ", lockstep" : "");
     fprintf(out, "%-26s %9s %9s %9s %9s %9s %9s\n", "[us]", "count", "min", "mean", "p99", "p99.9", "max");
     row(out, "wake-up latency", &t->wakeup);

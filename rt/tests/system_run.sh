@@ -39,6 +39,15 @@ run_once() {
   err=$(sed -n 's/^max TCP position error over the program: \([0-9.]*\) um$/\1/p' "$work/rt.log")
   [[ -n "$err" ]] || { echo "FAIL: no error figure in the output"; return 1; }
   awk -v e="$err" -v m="$max_um" 'BEGIN { exit !(e <= m) }' || { echo "FAIL: max TCP error $err um > $max_um um"; return 1; }
+  # in real time the loop holds its rate: every period of the run is accounted for, run or
+  # skipped (a skipped one is a stall, counted), whatever the machine did
+  if [[ "$plant_args" != *--lockstep* ]]; then
+    read -r secs cycles rate < <(sed -n 's/^Loop statistics over \([0-9.]*\) s (\([0-9]*\) cycles at \([0-9.]*\) Hz.*/\1 \2 \3/p' "$work/rt.log")
+    skipped=$(sed -n 's/^overruns [0-9]* (cycles skipped \([0-9]*\)).*/\1/p' "$work/rt.log")
+    [[ -n "$cycles" && -n "$skipped" ]] || { echo "FAIL: no loop statistics"; return 1; }
+    awk -v s="$secs" -v c="$cycles" -v k="$skipped" -v r="$rate" 'BEGIN { n = s * r; exit !(c + k >= n - 2 && c + k <= n + 2) }' ||
+      { echo "FAIL: $cycles cycles run + $skipped skipped in $secs s at $rate Hz: periods lost or added"; return 1; }
+  fi
   # in real time no cycle may start before its deadline (with --wake-early: the spin ends on it)
   wmin=$(awk '/^wake-up latency/ {print $4; exit}' "$work/rt.log")
   if [[ -n "$wmin" ]] && ! awk -v w="$wmin" 'BEGIN { exit !(w >= 0) }'; then

@@ -2,12 +2,22 @@
 # The executive killed (SIGKILL) mid-trajectory, real time: every drive faults on its SYNC
 # watchdog (EMCY 0x8130 from all six, within the watchdog's periods of the last SYNC) and
 # brakes; in the plant's ground truth the brakes stay engaged and the joints stay put.
-# Usage: fault_exec_kill.sh BUILD SOURCE BUS_PORT LCM_PORT
-FAULT_RETRY_ON_STALL=1 . "$(dirname "$0")/fault_lib.sh" "$@"
+# Lockstep: the drives' watchdog is wall time there (at least 250 ms, docs/plant.md); every drive
+# still faults with EMCY 0x8130 and the brakes engage (no period passes without SYNC, so the
+# joints stay put by construction: the truth file is not checked).
+# Usage: fault_exec_kill.sh BUILD SOURCE BUS_PORT LCM_PORT [lockstep|realtime]
+mode=${5:-realtime}
+[[ $mode == realtime ]] && FAULT_RETRY_ON_STALL=1
+. "$(dirname "$0")/fault_lib.sh" "$@"
 watchdog=50   # periods of 1 ms (the plant's default is 10; a shared machine's pauses need more)
 start_listener 60
-start_plant plant --watchdog $watchdog --truth "$work/truth.txt"
-start_rt "$bus" --start --priority 80 --missing-limit 20
+if [[ $mode == lockstep ]]; then
+  start_plant plant --lockstep --watchdog $watchdog
+  start_rt "$bus" --lockstep --start
+else
+  start_plant plant --watchdog $watchdog --truth "$work/truth.txt"
+  start_rt "$bus" --start --priority 80 --missing-limit 20
+fi
 wait_status "ACTIVE running" 20 >/dev/null || fail "the program did not start"
 sleep 1
 kill -KILL "$rt_pid"; wait "$rt_pid" 2>/dev/null
@@ -21,8 +31,13 @@ for n in 1 2 3 4 5 6; do
   line=$(grep "^node $n " <<<"$listen")
   [[ "$line" == *"emcy 0x8130"* ]] || fail "drive $n sent no SYNC-lost EMCY: $line"
   ms=$(sed -n 's/.*after_last_sync_ms \([0-9.]*\).*/\1/p' <<<"$line")
+  [[ $mode == lockstep ]] && continue
   is "$ms" "<=" $((watchdog + 25)) || fail "drive $n faulted $ms ms after the last SYNC (watchdog $watchdog ms)"
 done
+if [[ $mode == lockstep ]]; then
+  echo "PASS (lockstep): all six drives faulted on the SYNC watchdog after the executive was killed"
+  exit 0
+fi
 # ground truth: after the last period with the brakes released every brake stays engaged; the
 # arm, moving when the brakes closed, stops within 0.2 s (the brakes' 3·tau_max) and then
 # does not move at all

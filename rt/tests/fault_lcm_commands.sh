@@ -1,14 +1,22 @@
 #!/usr/bin/env bash
-# Hostile commands on IRB140_COMMAND against a live executive (real time, 500 Hz): wrong type
+# Hostile commands on IRB140_COMMAND against a live executive (lockstep, or real time at 500 Hz): wrong type
 # hash, truncated, over-long, empty and garbage messages, unknown kinds, a program file, NaN/Inf
 # and out-of-range gains, an unknown controller, commands illegal in the lifecycle state: each
 # rejected with its precise reason while the state stays INACTIVE and the plant's brakes stay
 # engaged; then, ACTIVE, a flood of 500 commands in 0.5 s: at most the burst plus the refill is accepted,
-# the rest is refused by the rate limit, the loop keeps its rate and nothing faults.
-# Usage: fault_lcm_commands.sh BUILD SOURCE BUS_PORT LCM_PORT
-FAULT_RETRY_ON_STALL=1 . "$(dirname "$0")/fault_lib.sh" "$@"
-start_plant plant --watchdog 500 --truth "$work/truth.txt"
-start_rt "$bus" --priority 80 --missing-limit 50 --rate 500
+# the rest is refused by the rate limit, the loop keeps its rate and nothing faults. The rate
+# limit is per second of wall time: the flood runs in real time only.
+# Usage: fault_lcm_commands.sh BUILD SOURCE BUS_PORT LCM_PORT lockstep|realtime
+mode=${5:-realtime}
+[[ $mode == realtime ]] && FAULT_RETRY_ON_STALL=1
+. "$(dirname "$0")/fault_lib.sh" "$@"
+if [[ $mode == lockstep ]]; then
+  start_plant plant --lockstep --truth "$work/truth.txt"
+  start_rt "$bus" --lockstep
+else
+  start_plant plant --watchdog 500 --truth "$work/truth.txt"
+  start_rt "$bus" --priority 80 --missing-limit 50 --rate 500
+fi
 wait_status "state INACTIVE" 10 >/dev/null || fail "the executive did not come up"
 enc() { "$tests_bin/fault_lcm" encode "$@"; }
 n_rejected=0
@@ -52,6 +60,8 @@ awk '!/^#/ && NF == 38 { n++; if ($NF != 63) bad++; for (i = 2; i <= 7; i++) { i
   "$work/truth.txt" || fail "the arm moved or a brake opened"
 
 out=$(cmd --wait-state ACTIVE activate) || fail "activate refused: $out"
+acc=0 rl=0
+if [[ $mode == realtime ]]; then
 sleep 1.2   # the token bucket refills
 flood=$("$tests_bin/fault_lcm" flood "$lcm" 500 1000) || fail "flood sender failed"
 echo "$flood"
@@ -60,6 +70,7 @@ is "$acc" "<=" "$(awk -v t="$t_sent" 'BEGIN { print int(20 + 50 * (t + 0.1) + 1)
 is "$acc" ">=" 15 || fail "only $acc accepted of a fresh burst of 20"
 is "$rl" ">=" 400 || fail "only $rl refused by the rate limit"
 sleep 1.2
+fi
 out=$(cmd switch ctc) || fail "a command after the flood was refused: $out"
 st=$(cmd status); [[ "$st" == "state ACTIVE" ]] || fail "after the flood: $st"
 out=$(cmd shutdown) || fail "shutdown refused: $out"
@@ -69,7 +80,7 @@ sed -n '/^overruns/p; /^final state/p' "$work/rt.log"
 run_check_log >/dev/null || fail "the LCM log is not readable to its end"
 [[ "$(logval states)" == "INACTIVE>ACTIVE>INACTIVE" ]] || fail "lifecycle: $(logval states)"
 mwr=$(logval min_window_rate)
-is "$mwr" ">=" 450 || fail "the loop slowed to $mwr Hz"
+[[ $mode == lockstep ]] || is "$mwr" ">=" 450 || fail "the loop slowed to $mwr Hz"
 rej=$(logval last_status | awk '{ print $5 }')
 is "$rej" ">=" $((n_rejected + rl)) || fail "rejected count $rej < $n_rejected + $rl"
-echo "PASS: $n_rejected hostile commands rejected with their reasons, nothing moved; flood: $acc accepted, $rl rate-limited, slowest window $mwr Hz"
+echo "PASS ($mode): $n_rejected hostile commands rejected with their reasons, nothing moved; flood: $acc accepted, $rl rate-limited, slowest window $mwr Hz"

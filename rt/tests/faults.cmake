@@ -19,9 +19,11 @@ set_target_properties(check_log fault_inject fault_lcm PROPERTIES RUNTIME_OUTPUT
 set(_args ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 
 # Lockstep: deterministic (the same counts and errors on any machine), may run in parallel.
-set(_lockstep_tests fault_plant_kill fault_signals_lockstep)
+set(_lockstep_tests fault_plant_kill fault_signals_lockstep fault_exec_kill_lockstep fault_lcm_commands_lockstep)
 add_test(NAME fault_plant_kill COMMAND ${_faults}/fault_plant_kill.sh ${_args} 47501 8001)
 add_test(NAME fault_signals_lockstep COMMAND ${_faults}/fault_signals.sh ${_args} 47502 8002 lockstep)
+add_test(NAME fault_exec_kill_lockstep COMMAND ${_faults}/fault_exec_kill.sh ${_args} 47503 8003 lockstep)
+add_test(NAME fault_lcm_commands_lockstep COMMAND ${_faults}/fault_lcm_commands.sh ${_args} 47504 8004 lockstep)
 # bus faults: loss, delays, duplicates (udp://G:P?... on the executive's receive side), the
 # same seed twice, hostile frames from a third node, error frames and bus-off
 set(_port 47520)
@@ -43,10 +45,10 @@ macro(fault_rt name)
   add_test(NAME ${name} COMMAND ${ARGN})
   list(APPEND _rt_tests ${name})
 endmacro()
-fault_rt(fault_exec_kill ${_faults}/fault_exec_kill.sh ${_args} 47510 8010)
+fault_rt(fault_exec_kill ${_faults}/fault_exec_kill.sh ${_args} 47510 8010 realtime)
 fault_rt(fault_signals ${_faults}/fault_signals.sh ${_args} 47511 8011 realtime)
 fault_rt(fault_cpu_stress ${_faults}/fault_stress.sh ${_args} 47540 8040)
-fault_rt(fault_lcm_commands ${_faults}/fault_lcm_commands.sh ${_args} 47541 8041)
+fault_rt(fault_lcm_commands ${_faults}/fault_lcm_commands.sh ${_args} 47541 8041 realtime)
 fault_rt(fault_loop_stall ${_faults}/fault_stall.sh ${_args} 47542 8042)
 set_tests_properties(${_rt_tests} PROPERTIES RUN_SERIAL TRUE TIMEOUT 240 PASS_REGULAR_EXPRESSION "PASS"
   FAIL_REGULAR_EXPRESSION "FAIL:" SKIP_RETURN_CODE 77 LABELS "realtime;fault")

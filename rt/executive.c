@@ -34,6 +34,7 @@ int exec_init(executive *ex, const irb140_model *model, const irb140_trajectory 
     if (!(p->rate_hz > 0.0) || !traj || !traj->checked) return IRB140_E_INVAL;
     memset(ex, 0, sizeof *ex);
     ex->model = model;
+    ex->recorded_state = -1;
     ex->traj = traj;
     for (int k = 0; k < 4; ++k) ex->cfg[k] = cfg_by_type[k];
     ex->controller = controller;
@@ -382,7 +383,6 @@ int exec_cycle(executive *ex, int64_t deadline_ns, int64_t *io_ns, int64_t *comp
     int fresh = drive_bus_exchange(ex->bus, deadline_ns, io_ns);
     if (fresh < 0) return fresh;
     const int64_t t_update = drive_bus_now_ns();
-    const int prev_state = ex->lc.state;
 
     /* ---- update ---- */
     exec_command cmd;
@@ -500,8 +500,11 @@ int exec_cycle(executive *ex, int64_t deadline_ns, int64_t *io_ns, int64_t *comp
     r->frames_bad = ex->bus->count.frames_bad;
     r->saturated = ex->cst.saturated;
     r->slew_limited = ex->cst.slew_limited;
-    if (ex->records && (ex->cycle % ex->p.telemetry_every == 0 || prev_state != (int)ex->lc.state))
-        spsc_ring_push(ex->records, r);
+    /* every n-th cycle, and every cycle whose state differs from the last one recorded (a
+       state may also change between cycles: exec_request_disable, exec_apply_command) */
+    if (ex->records && (ex->cycle % ex->p.telemetry_every == 0 || ex->recorded_state != (int)ex->lc.state)) {
+        if (spsc_ring_push(ex->records, r)) ex->recorded_state = (int)ex->lc.state;
+    }
     ex->cycle++;
     return fresh;
 }

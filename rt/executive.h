@@ -147,6 +147,7 @@ typedef struct executive {
     spsc_ring *replies;                /* exec_reply, out   */
     spsc_ring *records;                /* exec_record, out  */
     exec_record rec;
+    int recorded_state;                /* lifecycle state of the last record pushed, -1 before */
 } executive;
 
 /*

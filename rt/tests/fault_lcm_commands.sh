@@ -11,8 +11,10 @@ mode=${5:-realtime}
 [[ $mode == realtime ]] && FAULT_RETRY_ON_STALL=1
 . "$(dirname "$0")/fault_lib.sh" "$@"
 if [[ $mode == lockstep ]]; then
+  # an idle executive in lockstep cycles at some 10 kHz: one telemetry record in 100 (and every
+  # state change) keeps the LCM group from flooding irb140-cmd's socket
   start_plant plant --lockstep --truth "$work/truth.txt"
-  start_rt "$bus" --lockstep
+  start_rt "$bus" --lockstep --telemetry-every 100
 else
   start_plant plant --watchdog 500 --truth "$work/truth.txt"
   start_rt "$bus" --priority 80 --missing-limit 50 --rate 500

@@ -2,9 +2,10 @@
 # a real-time run by itself: the loop thread or the plant not run for milliseconds. The
 # executive's output says so (loop stalls, cycles skipped, the wake-up maximum), and so does the
 # plant's ("irb140-plant: stalled"). Policy: a failed run that shows a stall is inconclusive and
-# is run once more; when the second run fails with a stall too, the verdict is INCONCLUSIVE
-# (exit 77, ctest "Skipped"), never a pass and never a fail. A run that fails without a stall
-# fails. Lockstep runs have no stall (their deadline is a guard: "lockstep timeouts").
+# is run again, up to 3 runs in all; when the last fails with a stall too, the verdict is
+# INCONCLUSIVE (exit 77, ctest "Skipped"), never a pass and never a fail. A run that fails
+# without a stall fails. (Measured on a shared 2-core VM: about half the 18 s real-time runs
+# meet a wake-up a quarter period late somewhere; 2 in 11 met a 26-36 ms stall.) Lockstep runs have no stall (their deadline is a guard: "lockstep timeouts").
 # machine_stalled TEXT : exit 0 when TEXT (the executive's and plant's output) shows a stall;
 # prints what it saw.
 machine_stalled() {
@@ -22,7 +23,7 @@ machine_stalled() {
 # returns its status) under the policy above.
 with_stall_policy() {
   local out rc seen attempt
-  for attempt in 1 2; do
+  for attempt in 1 2 3; do
     out=$("$@" 2>&1); rc=$?
     if [[ $rc -eq 0 || $rc -eq 77 ]] || ! seen=$(machine_stalled "$out"); then
       echo "$out"
@@ -30,8 +31,8 @@ with_stall_policy() {
     fi
     # a stalled run's verdict does not count: its FAIL lines are shown as what they are
     sed 's/^FAIL:/failed in a stalled run:/' <<<"$out"
-    if [[ $attempt -eq 1 ]]; then echo "NOTE: inconclusive, the machine stalled the run ($seen): once more"; fi
+    [[ $attempt -lt 3 ]] && echo "NOTE: inconclusive, the machine stalled run $attempt ($seen): once more"
   done
-  echo "INCONCLUSIVE: the machine stalled both runs ($seen); nothing was shown, either way"
+  echo "INCONCLUSIVE: the machine stalled all 3 runs ($seen); nothing was shown, either way"
   return 77
 }

@@ -39,13 +39,13 @@ if(IRB140_BUILD_TESTS)
   # Real time on a shared machine: run alone, ask for SCHED_FIFO (refused → a warning), and
   # allow the scheduler's pauses a few more cycles before the feedback watchdog trips. The
   # plant's periods are locked to SYNC: a real-time run gives the lockstep figure (2.772 um
-  # CTC) when nothing is late, up to 4.5 um measured with frames carried forward across the
-  # machine's jitter; the bound allows 4x that
+  # CTC) when nothing is late; the machine's hiccups short of a stall (wake-ups up to 3/4 of a
+  # period late, frames carried forward) gave up to 23.7 um here; the bound allows 2x that
   # (a stale state used as is gives 400-830 um, a sign error in C q̇ hundreds). A machine stall
   # makes a run inconclusive (stall.sh: ctest "Skipped").
-  add_test(NAME rt_thesis_ctc_realtime COMMAND ${sys} 47403 7903 20 "--watchdog 500" -- --priority 80 --missing-limit 20)
+  add_test(NAME rt_thesis_ctc_realtime COMMAND ${sys} 47403 7903 50 "--watchdog 500" -- --priority 80 --missing-limit 20)
   # the same with the spin before each deadline (system_run.sh: no cycle starts before its deadline)
-  add_test(NAME rt_thesis_ctc_realtime_wake_early COMMAND ${sys} 47409 7909 20 "--watchdog 500" -- --priority 80 --missing-limit 20 --wake-early 50)
+  add_test(NAME rt_thesis_ctc_realtime_wake_early COMMAND ${sys} 47409 7909 50 "--watchdog 500" -- --priority 80 --missing-limit 20 --wake-early 50)
   # (PID runs in lockstep only: in real time it would check nothing the CTC runs do not)
   set_tests_properties(rt_thesis_ctc_realtime rt_thesis_ctc_realtime_wake_early PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL:" SKIP_RETURN_CODE 77

@@ -46,7 +46,7 @@ typedef struct exec_move_stats {
     double longest_stall;       /* s */
 } exec_move_stats;
 
-/* Loop stalls: cycles that started or ended a quarter period or more past their deadline
+/* Loop stalls: cycles that started or ended 3/4 of a period or more past their deadline
    (the loop thread was not running: docs/executive.md, "Stalls"). */
 typedef struct exec_stalls {
     long count;

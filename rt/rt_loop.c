@@ -128,9 +128,10 @@ int rt_loop_run(rt_loop *loop)
 
         const int64_t end = drive_bus_now_ns();
         if (!ex->p.lockstep) {
-            /* a stall: this cycle woke up, or ended, a quarter period or more past its deadline */
+            /* a stall: this cycle woke up, or ended, three quarters of a period or more past its
+               deadline (the plant has then integrated the next period: docs/plant.md) */
             const int64_t held = (wake - next > end - next - period) ? wake - next : end - next - period;
-            if (held * 4 >= period) exec_note_stall(ex, (double)held / 1e9, move_before);
+            if (held * 4 >= 3 * period) exec_note_stall(ex, (double)held / 1e9, move_before);
             next += period;
             if (end > next) {
                 /* overrun: skip to the first deadline still ahead */

@@ -83,7 +83,7 @@ void summary_print_loop(FILE *out, const executive *ex, const loop_window *t)
                 (unsigned long long)cs.inject_duplicated, (unsigned long long)cs.inject_held);
     const exec_stalls *st = &ex->stalls;
     if (st->count)
-        fprintf(out, "loop stalls %ld (a quarter period or more past a deadline), longest %.1f ms at t = %.3f s "
+        fprintf(out, "loop stalls %ld (3/4 of a period or more past a deadline), longest %.1f ms at t = %.3f s "
                      "(move %d), total %.1f ms\n",
                 st->count, st->longest * 1e3, st->longest_at, st->longest_move + 1, st->total * 1e3);
     else

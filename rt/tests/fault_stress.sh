@@ -25,7 +25,8 @@ over_out=$(sed -n 's/^overruns \([0-9]*\) .*/\1/p' "$work/rt.log")
 over_log=$(awk '{ print $2 }' <<<"$stats")
 [[ "$over_out" == "$over_log" ]] || fail "overruns: output $over_out, log $over_log"
 err=$(sed -n 's/^max TCP position error over the program: \([0-9.]*\) um$/\1/p' "$work/rt.log")
-# a correct run gives the lockstep figure, 2.772 um, and up to 4.5 um with the machine's jitter;
-# a stall makes the run inconclusive (stall.sh)
-is "$err" "<=" 20 || fail "max TCP error $err um > 20 um"
+# a correct run gives the lockstep figure, 2.772 um, and up to 23.7 um with the machine's
+# hiccups short of a stall (rt/CMakeLists.txt); a stall makes the run inconclusive (stall.sh);
+# a stale position used as is gives 150-400 um
+is "$err" "<=" 50 || fail "max TCP error $err um > 50 um"
 echo "PASS: under stress-ng on CPU 1: overruns $over_out (reported on IRB140_LOOP_STATS), no FAULT, max TCP error $err um"

@@ -1,11 +1,11 @@
 # Sourced by the real-time test runners (system_run.sh, fault_lib.sh). A shared machine can stop
 # a real-time run by itself: the loop thread or the plant not run for milliseconds. The
-# executive's output says so (loop stalls, cycles skipped, the wake-up maximum), and so does the
+# executive's output says so (cycles skipped, the wake-up maximum), and so does the
 # plant's ("irb140-plant: stalled"). Policy: a failed run that shows a stall is inconclusive and
 # is run again, up to 3 runs in all; when the last fails with a stall too, the verdict is
 # INCONCLUSIVE (exit 77, ctest "Skipped"), never a pass and never a fail. A run that fails
-# without a stall fails. (Measured on a shared 2-core VM: about half the 18 s real-time runs
-# meet a wake-up a quarter period late somewhere; 2 in 11 met a 26-36 ms stall.) Lockstep runs have no stall (their deadline is a guard: "lockstep timeouts").
+# without a stall fails. (Measured on a shared 2-core VM: 2 in 11 real-time runs of 18 s met a
+# 26-36 ms stall.) Lockstep runs have no stall (their deadline is a guard: "lockstep timeouts").
 # machine_stalled TEXT : exit 0 when TEXT (the executive's and plant's output) shows a stall;
 # prints what it saw.
 machine_stalled() {
@@ -16,8 +16,11 @@ machine_stalled() {
   plant=$(sed -n 's/^irb140-plant: stalled \([0-9.]*\) ms.*/\1/p' <<<"$1" | sort -g | tail -1)
   lockstep=$(sed -n 's/.*lockstep timeouts \([0-9]*\).*/\1/p' <<<"$1" | sort -n | tail -1)
   echo "loop: skipped ${skipped:-?}, latest wake-up ${late:-?} us of a $(awk -v r="${rate:-0}" 'BEGIN { print (r > 0 ? 1e6 / r : "?") }') us period; plant: longest stall ${plant:-0} ms; lockstep timeouts ${lockstep:-0}"
+  # a stall: a skipped cycle, a wake-up 3/4 of a period late (the plant has then integrated the
+  # next period, docs/plant.md), a plant not run for a period, a lockstep guard reached. Shorter
+  # hiccups are the real-time runs' noise, inside their bounds: they never excuse a failure.
   awk -v s="${skipped:-0}" -v w="${late:-0}" -v r="${rate:-0}" -v p="${plant:-0}" -v l="${lockstep:-0}" \
-    'BEGIN { exit !(s >= 1 || (r > 0 && w >= 0.25e6 / r) || p > 0 || l > 0) }'
+    'BEGIN { exit !(s >= 1 || (r > 0 && w >= 0.75e6 / r) || (r > 0 && p >= 1e3 / r) || l > 0) }'
 }
 # with_stall_policy RUN... : run RUN (a command or function that prints the run's output and
 # returns its status) under the policy above.

@@ -8,7 +8,7 @@
 # first four by the end of configuration is `unit`; slow or multi-process ones say so where
 # they are added, or in the list below.
 set(IRB140_SYSTEM_TESTS
-  package_downstream plant_lockstep plant_truth_lcm setup_venv setup_venv_pinocchio dbc_cantools
+  package_downstream plant_lockstep plant_truth_lcm setup_venv setup_venv_pinocchio setup_venv_plots dbc_cantools
   plots_figures_csv plots_run_ctc plots_run_pid spy_xvfb top_live_json
   rt_commands rt_loop_allocation_free ident.e2e-daemons ident.excite ident.prior-realistic
   ident.synth-realistic ident.synth-realistic-val ident.identify-realistic ident.noise-floor-realistic)

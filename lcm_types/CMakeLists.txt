@@ -18,7 +18,8 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_c} ${gen_py}
   COMMAND ${LCM_GEN} -c --c-cpath ${gen_c} --c-hpath ${gen_c} ${IRB140_LCM_TYPES}
   COMMAND ${LCM_GEN} -p --ppath ${gen_py} ${IRB140_LCM_TYPES}
-  DEPENDS ${IRB140_LCM_TYPES}
+  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/irb140_msg_index.py ${gen_py}/
+  DEPENDS ${IRB140_LCM_TYPES} ${CMAKE_CURRENT_SOURCE_DIR}/irb140_msg_index.py
   COMMENT "lcm-gen: C and Python types of lcm_types/"
   VERBATIM)
 add_library(irb140_lcm STATIC ${c_sources})

@@ -31,6 +31,26 @@ static void json_text(const char *key, const char *s)
     json_string(s ? s : "", s ? strlen(s) : 0);
 }
 
+/* The library's error (file:line: why) on stderr; the exit status 1. */
+static int fail(const irb140_error *err)
+{
+    char msg[600];
+    irb140_error_format(err, msg, sizeof msg);
+    fprintf(stderr, "eds_tool: %s\n", msg);
+    return 1;
+}
+
+/* The three names of a device, the opening of a "device" object. */
+static void print_device_names(const char *vendor, const char *product, const char *order_code)
+{
+    printf("{\"device\": {");
+    json_text("vendor_name", vendor);
+    printf(", ");
+    json_text("product_name", product);
+    printf(", ");
+    json_text("order_code", order_code);
+}
+
 /* The entry's current value: integer, float, text, or hex digits for octets. */
 static void print_value(const irb140_co_entry *e)
 {
@@ -63,18 +83,9 @@ static int export_test_od(const char *path)
     irb140_co_od od;
     irb140_error err;
     if (eds_test_od_init(&od) != 0) return fprintf(stderr, "eds_tool: the test dictionary is invalid\n"), 1;
-    if (irb140_co_eds_export(&od, NULL, path, &err) != 0) {
-        char msg[600];
-        irb140_error_format(&err, msg, sizeof msg);
-        return fprintf(stderr, "eds_tool: %s\n", msg), 1;
-    }
+    if (irb140_co_eds_export(&od, NULL, path, &err) != 0) return fail(&err);
     const irb140_co_device_info *d = &od.info;
-    printf("{\"device\": {");
-    json_text("vendor_name", d->vendor_name);
-    printf(", ");
-    json_text("product_name", d->product_name);
-    printf(", ");
-    json_text("order_code", d->order_code);
+    print_device_names(d->vendor_name, d->product_name, d->order_code);
     printf(", \"vendor_number\": %" PRIu32 ", \"product_number\": %" PRIu32 ", \"revision_number\": %" PRIu32,
            d->vendor_number, d->product_number, d->revision_number);
     printf(", \"granularity\": %u, \"nr_rpdo\": %u, \"nr_tpdo\": %u, \"baudrates_kbit\": [", d->granularity,
@@ -125,18 +136,9 @@ static int import_file(const char *path, int node)
     static irb140_co_eds eds;
     irb140_error err;
     irb140_co_eds_init(&eds, objects, 512, entries, 1024);
-    if (irb140_co_eds_import(path, (uint8_t)node, &eds, &err) != 0) {
-        char msg[600];
-        irb140_error_format(&err, msg, sizeof msg);
-        return fprintf(stderr, "eds_tool: %s\n", msg), 1;
-    }
+    if (irb140_co_eds_import(path, (uint8_t)node, &eds, &err) != 0) return fail(&err);
     const irb140_co_eds_device *d = &eds.device;
-    printf("{\"device\": {");
-    json_text("vendor_name", d->vendor_name);
-    printf(", ");
-    json_text("product_name", d->product_name);
-    printf(", ");
-    json_text("order_code", d->order_code);
+    print_device_names(d->vendor_name, d->product_name, d->order_code);
     printf(", \"vendor_number\": %" PRIu32 ", \"product_number\": %" PRIu32 ", \"revision_number\": %" PRIu32
            ", \"baudrates\": %u, \"granularity\": %u, \"nr_rxpdo\": %u, \"nr_txpdo\": %u, \"simple_boot_up_slave\": %u"
            ", \"dummy_usage\": %u}}\n",

@@ -46,12 +46,15 @@ int irb140_drive_profile_validate(const irb140_drive_profile *p, irb140_error *e
         const double v[] = {j->gear_ratio, j->torque_constant, j->rotor_inertia, j->viscous,
                             j->coulomb, j->coulomb_velocity, j->current_limit,
                             j->current_time_constant, j->encoder_counts, j->current_lsb,
-                            j->current_noise};
+                            j->current_noise, j->rated_torque, j->position_gain, j->velocity_gain,
+                            j->velocity_integral_time};
         static const char *const names[] = {"gear_ratio", "torque_constant", "rotor_inertia",
                                             "viscous", "coulomb", "coulomb_velocity",
                                             "current_limit", "current_time_constant",
-                                            "encoder_counts", "current_lsb", "current_noise"};
-        for (int k = 0; k < 11; ++k) {
+                                            "encoder_counts", "current_lsb", "current_noise",
+                                            "rated_torque", "position_gain", "velocity_gain",
+                                            "velocity_integral_time"};
+        for (int k = 0; k < 15; ++k) {
             if (!isfinite(v[k])) return bad(err, i, names[k], "not a finite number", v[k]);
             if (v[k] < 0) return bad(err, i, names[k], "must not be negative", v[k]);
         }

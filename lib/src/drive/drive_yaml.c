@@ -33,15 +33,17 @@ static yaml_node_t *lookup(const irb140_yaml_reader *r, const yaml_node_t *map, 
 
 static const char *const JOINT_KEYS[] = {
     "gear_ratio", "torque_constant", "rotor_inertia", "viscous", "coulomb", "coulomb_velocity",
-    "current_limit", "current_time_constant", "encoder_counts", "current_lsb", "current_noise"};
-enum { NJOINT_KEYS = 11, REQUIRED_JOINT_KEYS = 0x103 /* gear_ratio, torque_constant, encoder_counts */ };
+    "current_limit", "current_time_constant", "encoder_counts", "current_lsb", "current_noise",
+    "rated_torque", "position_gain", "velocity_gain", "velocity_integral_time"};
+enum { NJOINT_KEYS = 15, REQUIRED_JOINT_KEYS = 0x103 /* gear_ratio, torque_constant, encoder_counts */ };
 
 static double *joint_field(irb140_drive_params *j, int k)
 {
     double *f[] = {&j->gear_ratio, &j->torque_constant, &j->rotor_inertia, &j->viscous,
                    &j->coulomb, &j->coulomb_velocity, &j->current_limit,
                    &j->current_time_constant, &j->encoder_counts, &j->current_lsb,
-                   &j->current_noise};
+                   &j->current_noise, &j->rated_torque, &j->position_gain, &j->velocity_gain,
+                   &j->velocity_integral_time};
     return f[k];
 }
 

@@ -45,6 +45,11 @@ typedef struct irb140_drive_params {
     double encoder_counts;        /**< counts per motor revolution, integer >= 1           */
     double current_lsb;           /**< A, quantisation of the measured current; 0 = none   */
     double current_noise;         /**< A rms, Gaussian noise of the measured current       */
+    /* the CiA 402 drive's own (plant_ode/plant_axis.h); 0 = the drive's defaults */
+    double rated_torque;          /**< N·m at the motor: 0x6076, the unit (1/1000) of torques */
+    double position_gain;         /**< 1/s: CSP velocity reference += K_p·(q_target − q)     */
+    double velocity_gain;         /**< N·m·s/rad at the joint: PI velocity loop's K_v        */
+    double velocity_integral_time; /**< s: the PI velocity loop's T_i (0 = no integral)    */
 } irb140_drive_params;
 
 typedef struct irb140_drive_profile {

@@ -4,7 +4,7 @@ endif()
 # The ODE plant daemon irb140-plant and its tests (docs/plant.md).
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 
-add_library(irb140_plant_core STATIC plant_arm.c plant_drives.c plant_sim.c)
+add_library(irb140_plant_core STATIC plant_arm.c plant_drives.c plant_sim.c plant_axis.c)
 target_link_libraries(irb140_plant_core PUBLIC irb140 PkgConfig::ODE m)
 target_include_directories(irb140_plant_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(irb140_plant_core PUBLIC _POSIX_C_SOURCE=200809L)
@@ -12,11 +12,12 @@ target_compile_definitions(irb140_plant_core PUBLIC _POSIX_C_SOURCE=200809L)
 # The daemon by role (docs/plant.md, "Inside"): options, the drives' protocol, the clock,
 # truth on LCM, the loop, the bench, and a thin main.
 add_executable(irb140-plant plant_main.c plant_options.c drive_node.c sync_clock.c truth_lcm.c
-               plant_loop.c plant_bench.c)
+               plant_loop.c plant_bench.c drive_node402.c plant_loop402.c)
 target_link_libraries(irb140-plant PRIVATE irb140_plant_core irb140_lcm irb140::cli)
 target_compile_definitions(irb140-plant PRIVATE
   PLANT_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/irb140.yaml"
-  PLANT_DEFAULT_DRIVES="${PROJECT_SOURCE_DIR}/models/irb140-drives.yaml")
+  PLANT_DEFAULT_DRIVES="${PROJECT_SOURCE_DIR}/models/irb140-drives.yaml"
+  PLANT_DEFAULT_BUS_FILE="${PROJECT_SOURCE_DIR}/models/irb140-bus.yaml")
 
 if(IRB140_BUILD_TESTS)
   pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
@@ -29,6 +30,12 @@ if(IRB140_BUILD_TESTS)
     IRB140_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
   add_test(NAME test_plant_dynamics COMMAND test_plant_dynamics)
   set_tests_properties(test_plant_dynamics PROPERTIES TIMEOUT 600)
+  # The CiA 402 drives (plant_axis.c) on the ODE arm in virtual time.
+  add_executable(test_plant_axis tests/test_plant_axis.c)
+  target_link_libraries(test_plant_axis PRIVATE irb140_plant_core PkgConfig::CMOCKA)
+  target_compile_definitions(test_plant_axis PRIVATE IRB140_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+  add_test(NAME test_plant_axis COMMAND test_plant_axis)
+  set_tests_properties(test_plant_axis PROPERTIES TIMEOUT 300)
 
   # A scripted fake controller drives the plant over the user-space bus; one port per test.
   add_executable(irb140-fake-controller tests/fake_controller.c)

@@ -11,6 +11,8 @@
  * Watchdog: once SYNC has been seen, --watchdog periods without SYNC fault every drive
  * (EMCY 0x8130), which engages the brakes (drive_node.h).
  *
+ * --bus-file: the drives are CiA 301/402 slaves on the file's CANopen buses instead
+ * (plant_loop402.c, drive_node402.c, plant_axis.c); --export-eds writes their EDS.
  * Units: options (plant_options.c), the drives' protocol (drive_node.c), the clock
  * (sync_clock.c), truth on LCM (truth_lcm.c), the loop (plant_loop.c), --bench (plant_bench.c).
  */
@@ -18,6 +20,7 @@
 #include "cli.h"
 #include "plant_bench.h"
 #include "plant_loop.h"
+#include "plant_loop402.h"
 
 static volatile sig_atomic_t g_stop = 0;
 
@@ -29,7 +32,9 @@ int main(int argc, char **argv)
     if (cli_stop_on_signals("irb140-plant", &g_stop, 0)) return 1;
     plant_ode_init();
     rc = plant_loop_setup(&p);
-    if (!rc) rc = p.opt.bench > 0 ? plant_bench_run(&p) : plant_loop_run_bus(&p, &g_stop);
+    if (!rc && p.opt.export_eds) rc = plant_loop402_export_eds(&p, p.opt.export_eds);
+    else if (!rc && p.opt.bus_file) rc = plant_loop402_run(&p, &g_stop);
+    else if (!rc) rc = p.opt.bench > 0 ? plant_bench_run(&p) : plant_loop_run_bus(&p, &g_stop);
     if (plant_loop_close(&p)) rc = 1;
     plant_ode_close();
     return rc;

@@ -20,7 +20,11 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: irb140-plant [options]\n"
-            "  -b, --bus SPEC        vcan0, can0 or udp://GROUP:PORT (default: vcan0 if present, else %s)\n"
+            "  -b, --bus SPEC        vcan0, can0 or udp://GROUP:PORT (default: vcan0 if present, else %s);\n"
+            "                        with --bus-file SPEC[,SPEC]: replaces the file's buses' specs\n"
+            "      --bus-file FILE   CANopen network (format irb140-bus/1, e.g. models/irb140-bus.yaml):\n"
+            "                        the drives are CiA 301/402 slaves (default: the drive protocol)\n"
+            "      --export-eds FILE write the CiA 402 drive's EDS (CiA 306) and exit\n"
             "  -m, --model FILE      model file (default %s)\n"
             "  -d, --drives FILE     drive file (default %s)\n"
             "  -p, --profile NAME    drive profile: ideal or realistic (default ideal)\n"
@@ -71,6 +75,10 @@ static void set_defaults(plant_options *o)
     o->seed = 1;
 }
 
+#ifndef PLANT_DEFAULT_BUS_FILE
+#define PLANT_DEFAULT_BUS_FILE "models/irb140-bus.yaml"
+#endif
+
 /* One option c with its argument. Returns 0, or 2 on a usage error. */
 static int take_option(plant_options *o, int c, char *arg)
 {
@@ -95,6 +103,8 @@ static int take_option(plant_options *o, int c, char *arg)
     case 'T': o->duration = atof(arg); break;
     case 'B': o->bench = atof(arg); break;
     case 'v': ++o->verbose; break;
+    case 1000: o->bus_file = arg; break;
+    case 1001: o->export_eds = arg; break;
     case 'h': usage(stdout); exit(0);
     default: usage(stderr); return 2;
     }
@@ -127,11 +137,13 @@ int plant_options_parse(int argc, char **argv, plant_options *o)
         {"bench", required_argument, 0, 'B'},   {"verbose", no_argument, 0, 'v'},
         {"integrator", required_argument, 0, 'I'}, {"lcm", required_argument, 0, 'L'},
         {"truth-every", required_argument, 0, 'E'},
+        {"bus-file", required_argument, 0, 1000}, {"export-eds", required_argument, 0, 1001},
         {"help", no_argument, 0, 'h'},          {0, 0, 0, 0}};
     set_defaults(o);
     int c;
     while ((c = getopt_long(argc, argv, "b:m:d:p:r:s:I:L:E:lq:S:w:t:T:B:vh", longs, NULL)) != -1)
         if (take_option(o, c, optarg)) return 2;
     if (optind < argc) { usage(stderr); return 2; }
+    if (o->export_eds && !o->bus_file) o->bus_file = PLANT_DEFAULT_BUS_FILE;
     return check_options(o);
 }

@@ -83,4 +83,12 @@ if(IRB140_BUILD_TESTS)
     COMMAND ${IRB140_VENV}/bin/python ${PROJECT_SOURCE_DIR}/tests/dbc/test_dbc.py
             --dump $<TARGET_FILE:irb140-dbc-dump> --dbc ${PROJECT_SOURCE_DIR}/tools/dbc/irb140.dbc)
   set_tests_properties(dbc_cantools PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 120)
+
+  # The CiA 402 drive's EDS: the committed models/irb140-drive.eds equals a fresh
+  # irb140-plant --export-eds, and python-canopen's import_od reads the expected objects.
+  add_test(NAME plant_eds
+    COMMAND ${IRB140_VENV}/bin/python ${PROJECT_SOURCE_DIR}/tests/canopen/plant_eds.py
+            --plant $<TARGET_FILE:irb140-plant> --eds ${models}/irb140-drive.eds
+            --bus-file ${models}/irb140-bus.yaml)
+  set_tests_properties(plant_eds PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 120)
 endif()

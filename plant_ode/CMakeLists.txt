@@ -91,4 +91,14 @@ if(IRB140_BUILD_TESTS)
             --plant $<TARGET_FILE:irb140-plant> --eds ${models}/irb140-drive.eds
             --bus-file ${models}/irb140-bus.yaml)
   set_tests_properties(plant_eds PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 120)
+
+  # python-canopen (RemoteNode / BaseNode402 with the EDS) as the CiA 301/402 master of the
+  # plant's drives on two user-space buses (ports 47310, 47311), lockstep.
+  add_test(NAME plant_canopen_interop
+    COMMAND ${IRB140_VENV}/bin/python ${PROJECT_SOURCE_DIR}/tests/canopen/plant_canopen_interop.py
+            --plant $<TARGET_FILE:irb140-plant> --eds ${models}/irb140-drive.eds
+            --bus-file ${models}/irb140-bus.yaml --model ${models}/irb140.yaml
+            --drives ${models}/irb140-drives.yaml --port 47310)
+  set_tests_properties(plant_canopen_interop PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 180
+    LABELS system)
 endif()

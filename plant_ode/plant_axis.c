@@ -199,6 +199,7 @@ uint16_t plant_axis_feedback(plant_axis *a, double q, double qd)
 {
     irb140_drive_sm *sm = sm_of(a);
     uint16_t code = 0;
+    mode_now(a); /* 0x6061 shows a new 0x6060 at once, enabled or not */
     actual_values(a, q, qd);
     a->position_limit = q < a->q_min || q > a->q_max;
     if (!faulted(sm) && a->position_limit) {

@@ -24,6 +24,12 @@ void irb140_drive_profile_ideal(int dof, irb140_drive_profile *p)
         j->torque_constant = i < 3 ? 1.0 : 0.01;
         j->coulomb_velocity = 0.005;
         j->encoder_counts = 16777216.0; /* 2^24: 0.37 µrad, far below the thesis model's errors */
+        /* the CiA 402 drive's (models/irb140-drives.yaml says why these values) */
+        static const double rated[6] = {10, 10, 10, 0.3, 0.3, 0.15}, kv[6] = {300, 400, 100, 3, 0.5, 0.002};
+        j->rated_torque = rated[i];
+        j->position_gain = 50;
+        j->velocity_gain = kv[i];
+        j->velocity_integral_time = 0.02;
     }
 }
 

@@ -129,6 +129,12 @@ void plant402_boot(plant402 *n, int64_t sim_ns)
 /* After a reset node: the application's objects back to their power-on values. */
 static void reset_application(plant402 *n, plant402_drive *d)
 {
+    plant_drives *dr = &n->sim->drives;
+    const int j = d->axis.joint;
+    irb140_drive_sm_init(&dr->sm[j]); /* the drive initialises: SWITCH ON DISABLED, no fault */
+    irb140_drive_sm_boot(&dr->sm[j]);
+    dr->i_cmd[j] = 0;
+    plant_drives_update(dr);
     plant_axis_init(&d->axis, &n->sim->drives, d->axis.joint, &n->sim->model.link[d->axis.joint], n->period);
     axis_defaults(n, &d->axis);
     d->reported = 0;

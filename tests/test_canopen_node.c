@@ -158,6 +158,19 @@ static void test_bootup_and_nmt(void **s)
     out.count = 0;
     assert_int_equal(irb140_co_node_state(&node), 0x7F);
     assert_int_equal(read_u32(0x1017, 0), 100);
+    /* reset node: boot-up again, and the application is told to reset its objects */
+    const uint8_t d[2] = {0x81, 0}; /* node 0: every node */
+    const irb140_can_frame f = frame_of(0, 2, d);
+    const unsigned ev = irb140_co_node_receive(&node, &f, now, &out);
+    assert_true(ev & IRB140_CO_NODE_EV_RESET_APP);
+    assert_int_equal(out.count, 1);
+    assert_int_equal(frames[0].data[0], 0x00);
+    out.count = 0;
+    /* another node's command is not this node's */
+    const uint8_t other[2] = {0x01, NODE + 1};
+    const irb140_can_frame g = frame_of(0, 2, other);
+    assert_int_equal(irb140_co_node_receive(&node, &g, now, &out), 0);
+    assert_int_equal(irb140_co_node_state(&node), 0x7F);
 }
 
 static void test_sdo_expedited_and_segmented(void **s)

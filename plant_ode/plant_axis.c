@@ -89,7 +89,9 @@ static double interpolation_s(const irb140_cia402_objects *o)
     return o->interpolation_value * pow(10.0, o->interpolation_index);
 }
 
-/* CSP/CSV: the velocity reference (rad/s, joint side); halt: 0. */
+/* CSP/CSV: the velocity reference (rad/s, joint side); halt: 0. A CSP target is the position
+   for the next SYNC, the end of this period: the feed-forward moves there at its speed and
+   the P term corrects against the previous target, where the axis should be now. */
 static double velocity_reference(plant_axis *a, int mode, double q, int halted)
 {
     if (halted) return 0.0;
@@ -97,10 +99,11 @@ static double velocity_reference(plant_axis *a, int mode, double q, int halted)
     if (mode == IRB140_402_MODE_CSV) return v + plant_axis_rad_of_inc(a, a->o.target_velocity);
     const double target = plant_axis_rad_of_inc(a, a->o.target_position);
     const double t = interpolation_s(&a->o);
+    const double now = a->have_prev ? a->prev_target : target;
     if (a->have_prev && t > 0) v += (target - a->prev_target) / t;
     a->prev_target = target;
     a->have_prev = 1;
-    return v + a->kp * (target - q);
+    return v + a->kp * (now - q);
 }
 
 /* PI velocity loop: K_v·e + (K_v/T_i)·∫e, the integral held while the torque is clamped. */

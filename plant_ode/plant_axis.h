@@ -16,7 +16,8 @@
  * (zero-order hold, as a drive's position/velocity loops around its current loop):
  *   CST:  τ = N·(0x6071 + 0x60B2)‰·rated
  *   CSV:  v_ref = 0x60FF + 0x60B1,  τ = K_v·(v_ref − q̇) + (K_v/T_i)·∫(v_ref − q̇)dt + 0x60B2
- *   CSP:  v_ref = (q_tgt,k − q_tgt,k−1)/0x60C2 + 0x60B1 + K_p·(q_tgt − q), then as CSV
+ *   CSP:  v_ref = (q_tgt,k − q_tgt,k−1)/0x60C2 + 0x60B1 + K_p·(q_tgt,k−1 − q), then as CSV
+ *         (q_tgt,k is the position for the end of this period, the next SYNC)
  * Halt (control word bit 8): v_ref = 0 in every mode, no feed-forward; status bit 10 when
  * |q̇| < 1 mrad/s. |τ_motor| is limited to 0x6072 (status bit 11), by default the model's
  * tau_max (so the drive never clips what the arm may take).

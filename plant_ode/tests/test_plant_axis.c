@@ -2,7 +2,8 @@
  * The plant's CiA 402 drives (plant_axis.c) on the ODE arm, in virtual time (one call per
  * control period, no bus): the state machine through control words (CiA 402 table 5, status
  * word values of table 30, halt and mode-specific bits accepted), each mode against a
- * closed form or a physical law (CST: 0x6077 = the commanded per mille; CSP holding a pose:
+ * closed form or a physical law (CST: 0x6077 = the commanded per mille; CSP following a ramp
+ * at its speed; CSP holding a pose:
  * the torque it settles to is the gravity torque of the library's RNEA, a second
  * implementation of the arm's dynamics; CSV: the commanded velocity), the scaling
  * (0x608F · 0x6091 increments are one shaft revolution), the following-error fault exactly
@@ -202,6 +203,25 @@ static void test_csv_velocity(void **s)
     assert_true(abs(ax[0].o.velocity_actual - ax[0].o.target_velocity) < ax[0].o.target_velocity / 500);
 }
 
+/* CSP ramp on the vertical axis: the velocity reference comes from successive targets over
+   0x60C2, so the axis follows at the ramp's speed with a bounded lag. */
+static void test_csp_ramp(void **s)
+{
+    (void)s;
+    period();
+    enable_all(IRB140_402_MODE_CSP);
+    const double v = 0.4, inc_per_rad = g_ideal.joint[0].encoder_counts / (2 * PI);
+    const double start = ax[0].o.target_position;
+    for (int k = 1; k <= 1500; ++k) {
+        ax[0].o.target_position = (int32_t)lround(start + v * k * PERIOD * inc_per_rad);
+        assert_int_equal(period(), 0);
+    }
+    const double target = plant_axis_rad_of_inc(&ax[0], ax[0].o.target_position);
+    assert_true(fabs(sim.qd[0] - v) < 1e-3 * v + 1e-4);
+    /* each target is the position for the period's end: reached, to a tenth of a step v·T */
+    if (fabs(sim.q[0] - target) > 0.1 * v * PERIOD) fail_msg("lag %g rad", sim.q[0] - target);
+}
+
 static void test_following_error(void **s)
 {
     (void)s;
@@ -272,6 +292,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_cst, setup, teardown),
         cmocka_unit_test_setup_teardown(test_csp_holds_against_gravity, setup, teardown),
         cmocka_unit_test_setup_teardown(test_csv_velocity, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_csp_ramp, setup, teardown),
         cmocka_unit_test_setup_teardown(test_following_error, setup, teardown),
         cmocka_unit_test_setup_teardown(test_position_limit_and_over_current, setup, teardown),
         cmocka_unit_test_setup_teardown(test_connection_lost, setup, teardown),

@@ -235,6 +235,54 @@ def check_emcy(nets, nodes, lockstep, hb_tasks):
         check(f"node {n} no EMCY (its master heartbeat continues)", n not in emcys, str(emcys.get(n)))
 
 
+def configure(nodes, nets, bus, bus_of, eds_name):
+    """Phases 2-4: SDO checks, remapping, mode, master heartbeat consumer, NMT start."""
+    for node in nodes:
+        check_sdo(node, bus, eds_name)
+        remap(node)
+        read_scaling(node)
+        node.sdo[0x6060].raw = 8
+        node.sdo[0x1016][1].raw = (127 << 16) | 100
+    hb_tasks = [net.bus.send_periodic(can.Message(arbitration_id=0x77F, data=[5], is_extended_id=False), 0.02)
+                for net in nets]
+    for net in nets:
+        net.nmt.send_command(0x01)  # start all
+    for node in nodes:
+        node.setup_402_state_machine(read_pdos=False)
+        # python-can's udp_multicast hands the sender its own datagrams: subscribed to its
+        # own RPDOs, python-canopen would time them, take them for periodic and stop sending
+        # the control word (PdoMap.is_periodic); a master does not listen to its RPDOs
+        for r in node.rpdo.map.values():
+            if r.enabled:
+                nets[bus_of[node.id]].unsubscribe(r.cob_id, r.on_message)
+    return hb_tasks
+
+
+def enable_and_hold(nodes, lock, cycles):
+    """Phase 5: targets = the positions now, OPERATION ENABLED, `cycles` SYNCs of holding."""
+    for _ in range(3):
+        lock.cycle()
+    for node in nodes:
+        pos = node.tpdo[1]["Position actual value"].raw
+        node.rpdo[1]["Target position"].raw = pos
+        node.rpdo[1]["Torque offset"].raw = 0
+        node.q0 = pos
+    lock.start()
+    for node in nodes:
+        node.state = "OPERATION ENABLED"
+    while lock.cycles < cycles:
+        time.sleep(0.05)
+    lock.halt()
+
+
+def layout(bus):
+    bus_of, positions = {}, {}
+    for k, b in enumerate(bus["buses"]):
+        for pos, n in enumerate(b["nodes"], 1):
+            bus_of[n], positions[n] = k, pos
+    return bus_of, positions
+
+
 def main():
     ap = argparse.ArgumentParser()
     for k in ("plant", "eds", "bus-file", "model", "drives"):
@@ -243,13 +291,9 @@ def main():
     a = ap.parse_args()
     with open(a.bus_file) as f:
         bus = yaml.safe_load(f)
-    bus_of, positions = {}, {}
-    for k, b in enumerate(bus["buses"]):
-        for pos, n in enumerate(b["nodes"], 1):
-            bus_of[n], positions[n] = k, pos
+    bus_of, positions = layout(bus)
     eds_name = canopen.import_od(a.eds, 1)[0x1008].default
-    tmp = tempfile.mkdtemp()
-    truth = os.path.join(tmp, "truth.txt")
+    truth = os.path.join(tempfile.mkdtemp(), "truth.txt")
     nets = []
     for k in range(2):
         net = canopen.Network()
@@ -258,44 +302,12 @@ def main():
     plant = start_plant(a, truth)
     try:
         boot_all(nets, bus_of)
-        nodes = []
-        for n in range(1, 7):
-            node = BaseNode402(n, a.eds)
-            nets[bus_of[n]].add_node(node)
-            nodes.append(node)
+        nodes = [BaseNode402(n, a.eds) for n in range(1, 7)]
         for node in nodes:
-            check_sdo(node, bus, eds_name)
-            remap(node)
-            read_scaling(node)
-            node.sdo[0x6060].raw = 8
-            node.sdo[0x1016][1].raw = (127 << 16) | 100
-        hb_tasks = [net.bus.send_periodic(can.Message(arbitration_id=0x77F, data=[5], is_extended_id=False), 0.02)
-                    for net in nets]
-        for net in nets:
-            net.nmt.send_command(0x01)  # start all
-        for node in nodes:
-            node.setup_402_state_machine(read_pdos=False)
-            # python-can's udp_multicast hands the sender its own datagrams: subscribed to its
-            # own RPDOs, python-canopen would time them, take them for periodic and stop sending
-            # the control word (PdoMap.is_periodic); a master does not listen to its RPDOs
-            for r in node.rpdo.map.values():
-                if r.enabled:
-                    nets[bus_of[node.id]].unsubscribe(r.cob_id, r.on_message)
-            node.q0 = node.sdo[0x6064].raw
+            nets[bus_of[node.id]].add_node(node)
+        hb_tasks = configure(nodes, nets, bus, bus_of, eds_name)
         lock = Lockstep(nets)
-        for _ in range(3):
-            lock.cycle()
-        for node in nodes:
-            pos = node.tpdo[1]["Position actual value"].raw
-            node.rpdo[1]["Target position"].raw = pos
-            node.rpdo[1]["Torque offset"].raw = 0
-            node.q0 = pos
-        lock.start()
-        for node in nodes:
-            node.state = "OPERATION ENABLED"
-        while lock.cycles < 1500:
-            time.sleep(0.05)
-        lock.halt()
+        enable_and_hold(nodes, lock, 1500)
         check_holding(nodes)
         check_tpdo2_phase(lock.sync_log[-48:], bus_of, positions)
         lock.start()

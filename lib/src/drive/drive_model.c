@@ -24,6 +24,12 @@ void irb140_drive_profile_ideal(int dof, irb140_drive_profile *p)
         j->torque_constant = i < 3 ? 1.0 : 0.01;
         j->coulomb_velocity = 0.005;
         j->encoder_counts = 16777216.0; /* 2^24: 0.37 µrad, far below the thesis model's errors */
+        /* the CiA 402 drive's (models/irb140-drives.yaml says why these values) */
+        static const double rated[6] = {10, 10, 10, 0.3, 0.3, 0.15}, kv[6] = {300, 400, 100, 3, 0.5, 0.002};
+        j->rated_torque = rated[i];
+        j->position_gain = 50;
+        j->velocity_gain = kv[i];
+        j->velocity_integral_time = 0.02;
     }
 }
 
@@ -46,12 +52,15 @@ int irb140_drive_profile_validate(const irb140_drive_profile *p, irb140_error *e
         const double v[] = {j->gear_ratio, j->torque_constant, j->rotor_inertia, j->viscous,
                             j->coulomb, j->coulomb_velocity, j->current_limit,
                             j->current_time_constant, j->encoder_counts, j->current_lsb,
-                            j->current_noise};
+                            j->current_noise, j->rated_torque, j->position_gain, j->velocity_gain,
+                            j->velocity_integral_time};
         static const char *const names[] = {"gear_ratio", "torque_constant", "rotor_inertia",
                                             "viscous", "coulomb", "coulomb_velocity",
                                             "current_limit", "current_time_constant",
-                                            "encoder_counts", "current_lsb", "current_noise"};
-        for (int k = 0; k < 11; ++k) {
+                                            "encoder_counts", "current_lsb", "current_noise",
+                                            "rated_torque", "position_gain", "velocity_gain",
+                                            "velocity_integral_time"};
+        for (int k = 0; k < 15; ++k) {
             if (!isfinite(v[k])) return bad(err, i, names[k], "not a finite number", v[k]);
             if (v[k] < 0) return bad(err, i, names[k], "must not be negative", v[k]);
         }

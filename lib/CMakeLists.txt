@@ -25,12 +25,20 @@ set(first ${CMAKE_CURRENT_SOURCE_DIR}/src/kinematics/quaternion.c)
 list(REMOVE_ITEM IRB140_LIB_SOURCES ${first})
 list(FIND IRB140_LIB_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/kinematics/fk.c at)
 list(INSERT IRB140_LIB_SOURCES ${at} ${first})
+# The arm's network, models/irb140-bus.yaml, built in (irb140_bus_config_builtin): the programs'
+# default without a file of their own, from the one copy of the file.
+set(bus_yaml ${CMAKE_CURRENT_SOURCE_DIR}/../models/irb140-bus.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${bus_yaml})
+file(READ ${bus_yaml} bus_yaml_hex HEX)
+string(REGEX REPLACE "([0-9a-f][0-9a-f])" "0x\\1," bus_yaml_bytes "${bus_yaml_hex}")
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/irb140_bus_builtin.inc
+     CONTENT "${bus_yaml_bytes}\n" @ONLY)
 add_library(irb140 ${IRB140_LIB_SOURCES})
 add_library(irb140::irb140 ALIAS irb140)
 target_include_directories(irb140 PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_include_directories(irb140 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(irb140 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(irb140 PRIVATE Eigen3::Eigen PkgConfig::YAML PkgConfig::MSGPACK m)
 target_compile_definitions(irb140 PRIVATE _POSIX_C_SOURCE=200809L)
 # The algorithms are small fixed-size loops: let the compiler unroll them.

@@ -44,6 +44,19 @@ static void test_shipped_file(void **state)
     assert_int_equal(irb140_bus_mode_cia402(IRB140_BUS_CSP), 8);
 }
 
+/* The built-in network is the shipped file, value for value. */
+static void test_builtin_is_the_file(void **state)
+{
+    (void)state;
+    irb140_bus_config file, builtin;
+    irb140_error err;
+    memset(&file, 0xA5, sizeof file);
+    memset(&builtin, 0x5A, sizeof builtin);
+    if (irb140_bus_config_load(IRB140_MODELS_DIR "/irb140-bus.yaml", &file, &err)) fail_msg("%s", err.message);
+    if (irb140_bus_config_builtin(&builtin, &err)) fail_msg("%s:%d: %s", err.file, err.line, err.message);
+    assert_memory_equal(&file, &builtin, sizeof file);
+}
+
 static void test_set_specs(void **state)
 {
     (void)state;
@@ -109,6 +122,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_shipped_file),
+        cmocka_unit_test(test_builtin_is_the_file),
         cmocka_unit_test(test_set_specs),
         cmocka_unit_test(test_broken_files),
     };

@@ -69,6 +69,9 @@ typedef struct irb140_bus_config {
 int irb140_bus_config_load(const char *path, irb140_bus_config *out, irb140_error *err);
 int irb140_bus_config_load_string(const char *text, unsigned long length, const char *file,
                                   irb140_bus_config *out, irb140_error *err);
+/** The arm's network as shipped (models/irb140-bus.yaml, built into the library): what the
+    programs use without a bus file. */
+int irb140_bus_config_builtin(irb140_bus_config *out, irb140_error *err);
 /**
  * Replace the buses' specs by a comma-separated list (a program's --bus option): as many
  * specs as the file has buses, in order; or one spec, which puts every node on that one bus.

@@ -4,6 +4,7 @@
 #include <string.h>
 #include <time.h>
 #include "drive_bus.h"
+#include "drive_bus_canopen.h"
 
 int64_t rt_drive_bus_now_ns(void)
 {
@@ -42,6 +43,7 @@ int rt_drive_bus_open(rt_drive_bus *db, const char *spec, const irb140_drive_pro
 
 void rt_drive_bus_close(rt_drive_bus *db)
 {
+    if (db->canopen) rt_co_master_close(db->canopen);
     irb140_can_close(db->bus);
     db->bus = NULL;
 }
@@ -128,6 +130,7 @@ static int all_fresh(const rt_drive_bus *db)
 
 int rt_drive_bus_exchange(rt_drive_bus *db, int64_t deadline_ns, int64_t *io_ns)
 {
+    if (db->canopen) return rt_co_bus_exchange(db, deadline_ns, io_ns);
     db->counter++;
     db->count.cycles++;
     for (int i = 0; i < db->dof; ++i) {
@@ -184,6 +187,7 @@ int rt_drive_bus_exchange(rt_drive_bus *db, int64_t deadline_ns, int64_t *io_ns)
 
 int rt_drive_bus_command(rt_drive_bus *db, const uint16_t controlword[], const double tau[])
 {
+    if (db->canopen) return rt_co_bus_command(db, controlword, tau);
     int result = 0;
     for (int i = 0; i < db->dof; ++i) {
         irb140_drive_command cmd;

@@ -70,6 +70,10 @@ typedef struct rt_drive_bus {
     rt_drive_bus_joint joint[IRB140_DRIVES];
     rt_drive_bus_counters count;
     const char *last_decode_error; /* static reason of the last bad frame */
+    /* a CiA 301/402 network instead (drive_bus_canopen.h): exchange and command go there */
+    struct rt_co_master *canopen;
+    const double *ref_q, *ref_qd; /* CSP/CSV targets: the executive's reference (rad, rad/s) */
+    char comm_fault[160];         /* this cycle: an EMCY, a heartbeat lost, error-passive, bus-off */
 } rt_drive_bus;
 
 /* Open `spec` (can.h) with the executive's filters (and TIME in lockstep) for a loop at

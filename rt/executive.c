@@ -67,6 +67,8 @@ int rt_exec_init(rt_executive *ex, const irb140_model *model, const irb140_traje
     ex->p = *p;
     ex->dt = 1.0 / p->rate_hz;
     ex->bus = bus;
+    bus->ref_q = ex->ref.q; /* CSP/CSV drives take the reference as their target */
+    bus->ref_qd = ex->ref.qd;
     ex->commands = commands;
     ex->replies = replies;
     ex->records = records;
@@ -296,6 +298,10 @@ static int safety_violation(rt_executive *ex, char *why, size_t size)
     const irb140_model *m = ex->model;
     if (ex->bus->count.bus_off) {
         snprintf(why, size, "CAN bus-off");
+        return 1;
+    }
+    if (ex->bus->comm_fault[0]) { /* the CANopen master's: EMCY, heartbeat, error-passive (node named) */
+        snprintf(why, size, "%s", ex->bus->comm_fault);
         return 1;
     }
     for (int i = 0; i < m->dof; ++i) {

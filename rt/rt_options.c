@@ -14,7 +14,13 @@ static const char rt_usage_text[] =
     "\n"
     "The control executive: SYNC -> six feedback frames -> controller -> six commands, every period.\n"
     "\n"
-    "  -b, --bus SPEC          vcan0, can0 or udp://GROUP:PORT (default: vcan0 if present, else the user-space bus)\n"
+    "  -b, --bus SPEC          vcan0, can0 or udp://GROUP:PORT (default: vcan0 if present, else the user-space bus);\n"
+    "                          with --bus-file: SPEC[,SPEC] replaces the file's buses\n"
+    "      --bus-file FILE     be the CiA 301/402 master of the network of FILE (irb140-bus/1,\n"
+    "                          models/irb140-bus.yaml) instead of the private drive protocol\n"
+    "      --mode MODE         with --bus-file: CST, CSP or CSV (default: the file's)\n"
+    "      --lockstep-guard MS with --bus-file --lockstep: longest wait for TIME on every bus (default 200)\n"
+    "      --verbose-boot      with --bus-file: print every SDO download of the boot\n"
     "  -m, --model FILE        controller's model file (default: the built-in IRB 140)\n"
     "  -d, --drives FILE       drive file for scaling (default: the ideal profile, torque = command)\n"
     "  -p, --profile NAME      drive profile in --drives (ideal, realistic)\n"
@@ -51,7 +57,7 @@ static const char rt_usage_text[] =
     "  irb140-rt --bus udp://239.255.40.1:47001 --rate 500 --duration 10\n";
 
 enum { O_WAITS = 256, O_PRIO, O_CPU, O_ACT, O_START, O_EXIT, O_TELE, O_MISSING, O_STATS, O_BITRATE,
-       O_IGNORE_BL, O_USER, O_CPU_LAT, O_WAKE_EARLY };
+       O_IGNORE_BL, O_USER, O_CPU_LAT, O_WAKE_EARLY, O_BUS_FILE, O_MODE, O_GUARD, O_VBOOT };
 
 static const struct option long_options[] = {
     {"bus", required_argument, 0, 'b'},      {"model", required_argument, 0, 'm'},
@@ -67,7 +73,9 @@ static const struct option long_options[] = {
     {"missing-limit", required_argument, 0, O_MISSING}, {"stats-hz", required_argument, 0, O_STATS},
     {"bitrate", required_argument, 0, O_BITRATE}, {"ignore-busload", no_argument, 0, O_IGNORE_BL},
     {"user", required_argument, 0, O_USER}, {"cpu-latency", required_argument, 0, O_CPU_LAT},
-    {"wake-early", required_argument, 0, O_WAKE_EARLY},
+    {"wake-early", required_argument, 0, O_WAKE_EARLY}, {"bus-file", required_argument, 0, O_BUS_FILE},
+    {"mode", required_argument, 0, O_MODE}, {"lockstep-guard", required_argument, 0, O_GUARD},
+    {"verbose-boot", no_argument, 0, O_VBOOT},
     {"help", no_argument, 0, 'h'},           {0, 0, 0, 0}};
 
 static int parse_double(const char *opt, const char *text, double lo, double hi, double *out)
@@ -105,6 +113,7 @@ static void set_defaults(rt_options *o)
     o->nominal_bitrate = 1e6;
     o->data_bitrate = 5e6;
     o->lcm = "udpm://239.255.76.67:7667?ttl=0";
+    o->lockstep_guard_ms = 200;
 }
 
 static int parse_controller(const char *text, int *out)
@@ -147,6 +156,7 @@ static int apply_numeric_option(int c, const char *arg, rt_options *o)
     case O_STATS: return parse_double("--stats-hz", arg, 0.1, 100, &o->stats_hz);
     case O_WAKE_EARLY: return parse_double("--wake-early", arg, 0, 1e6, &o->wake_early_us);
     case O_CPU_LAT: return parse_int("--cpu-latency", arg, -1, 1e6, &o->cpu_latency);
+    case O_GUARD: return parse_int("--lockstep-guard", arg, 1, 600000, &o->lockstep_guard_ms);
     case O_BITRATE: return parse_bitrate(arg, o);
     case 'c': return parse_controller(arg, &o->controller);
     default: return 1;
@@ -165,6 +175,9 @@ static int apply_plain_option(int c, const char *arg, rt_options *o)
     case 'u': o->lcm = arg; break;
     case 'l': o->log = arg; break;
     case O_USER: o->user = arg; break;
+    case O_BUS_FILE: o->bus_file = arg; break;
+    case O_MODE: o->mode = arg; break;
+    case O_VBOOT: o->verbose_boot = 1; break;
     case O_WAITS: o->waits = 1; break;
     case 'L': o->lockstep = 1; break;
     case O_ACT: o->activate = 1; break;
@@ -183,6 +196,10 @@ static int check_combination(rt_options *o)
     if (o->wake_early_us * o->rate >= 0.5e6) {
         fprintf(stderr, "irb140-rt: --wake-early %g us is half the period (%g us) or more: the loop would spin most of the time\n",
                 o->wake_early_us, 1e6 / o->rate);
+        return -1;
+    }
+    if (!o->bus_file && o->mode) {
+        fprintf(stderr, "irb140-rt: --mode needs --bus-file (the private protocol commands torque only)\n");
         return -1;
     }
     if (o->cpu_latency == -2) o->cpu_latency = o->priority > 0 && !o->lockstep ? 0 : -1;

@@ -85,6 +85,25 @@ if(IRB140_BUILD_TESTS)
     set_tests_properties(rt_loop_allocation_free PROPERTIES TIMEOUT 120
       FAIL_REGULAR_EXPRESSION "loop thread allocator calls after start: [1-9]")
   endif()
+  # The CiA 301/402 master (--bus-file) against six python-canopen slaves on two user-space
+  # buses (tests/canopen/rt_interop.py: the dictionary, PDOs, heartbeats and CiA 402 state
+  # machine of the slaves are the test's own): configuration in CiA 301 order, SYNC counter,
+  # every RPDO against the executive's LCM log, quick stop at the exact cycle of an EMCY and
+  # of a heartbeat loss. Ports 47420-47425, LCM 7920-7922.
+  set(interop ${PROJECT_BINARY_DIR}/venv/bin/python ${PROJECT_SOURCE_DIR}/tests/canopen/rt_interop.py
+      --rt $<TARGET_FILE:irb140-rt> --bus-file ${PROJECT_SOURCE_DIR}/models/irb140-bus.yaml
+      --types ${PROJECT_BINARY_DIR}/lcm_types/python)
+  add_test(NAME rt_interop_python_slaves_normal COMMAND ${interop} --scenario normal --ports 47420,47421 --lcm-port 7920)
+  add_test(NAME rt_interop_python_slaves_emcy COMMAND ${interop} --scenario emcy --ports 47422,47423 --lcm-port 7921)
+  add_test(NAME rt_interop_python_slaves_heartbeat COMMAND ${interop} --scenario heartbeat --ports 47424,47425 --lcm-port 7922)
+  set_tests_properties(rt_interop_python_slaves_normal rt_interop_python_slaves_emcy rt_interop_python_slaves_heartbeat
+    PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 300 PASS_REGULAR_EXPRESSION " 0 failed" FAIL_REGULAR_EXPRESSION "FAIL" LABELS system)
+  # --bus-file: a rate whose worst cycle does not fit a bus is refused with the numbers.
+  add_test(NAME rt_canopen_refuses_rate_over_busload
+    COMMAND irb140-rt --bus-file ${PROJECT_SOURCE_DIR}/models/irb140-bus.yaml
+            --bus udp://239.255.40.1:47426,udp://239.255.40.1:47427 --rate 1000 --duration 0.1 --priority 0 -q)
+  set_tests_properties(rt_canopen_refuses_rate_over_busload PROPERTIES
+    PASS_REGULAR_EXPRESSION "error: bus A .*worst [0-9.]+ us of the 1000.0 us period .*does not fit; at most [0-9]+ Hz")
   # Root is needed for the real-time setup only: --user leaves it before the first cycle.
   add_test(NAME rt_drops_root
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/drop_root.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 47407 7907)

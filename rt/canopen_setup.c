@@ -91,9 +91,16 @@ int rt_co_setup(const rt_options *o, int dof, rt_co_master *m, rt_drive_bus *db)
         fprintf(stderr, "irb140-rt: %s\n", why);
         return -1;
     }
-    if (rt_co_busload_report(m, stdout) && !o->ignore_busload) {
-        rt_co_master_close(m);
-        return -1;
+    if (rt_co_busload_report(m, stdout)) {
+        int virtual_buses = 1;
+        for (int b = 0; b < cfg.bus_count; ++b)
+            virtual_buses &= irb140_can_backend_of(m->bus[b]) == IRB140_CAN_BACKEND_UDP;
+        if (!o->ignore_busload || !virtual_buses) {
+            if (o->ignore_busload) fprintf(stderr, "irb140-rt: --ignore-busload applies to the user-space bus only\n");
+            rt_co_master_close(m);
+            return -1;
+        }
+        fprintf(stderr, "irb140-rt: warning: --ignore-busload: running the user-space buses anyway\n");
     }
     m->verbose = o->verbose_boot;
     if (rt_co_master_boot(m, why, sizeof why)) {

@@ -370,3 +370,19 @@ int rt_co_bus_command(rt_drive_bus *db, const uint16_t controlword[], const doub
     }
     return result;
 }
+
+void rt_co_bus_stats(const rt_drive_bus *db, irb140_can_stats *sum)
+{
+    memset(sum, 0, sizeof *sum);
+    const rt_co_master *m = db->canopen;
+    for (int b = 0; b < m->cfg.bus_count; ++b) {
+        irb140_can_stats s;
+        irb140_can_get_stats(m->bus[b], &s);
+        sum->inject_dropped += s.inject_dropped;
+        sum->inject_delayed += s.inject_delayed;
+        sum->inject_duplicated += s.inject_duplicated;
+        sum->inject_held += s.inject_held;
+        sum->rx_frames += s.rx_frames;
+        sum->tx_frames += s.tx_frames;
+    }
+}

@@ -24,5 +24,7 @@
 void rt_co_bus_attach(rt_drive_bus *db, rt_co_master *m, int dof, int lockstep, double rate_hz);
 int rt_co_bus_exchange(rt_drive_bus *db, int64_t deadline_ns, int64_t *io_ns);
 int rt_co_bus_command(rt_drive_bus *db, const uint16_t controlword[], const double tau[]);
+/* The buses' counters summed (fault injection included). */
+void rt_co_bus_stats(const rt_drive_bus *db, irb140_can_stats *sum);
 
 #endif

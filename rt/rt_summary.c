@@ -1,5 +1,6 @@
 #include <math.h>
 #include "rt_summary.h"
+#include "drive_bus_canopen.h"
 
 void rt_summary_print_second(FILE *out, const rt_executive *ex, const rt_loop_window *w)
 {
@@ -88,7 +89,11 @@ void rt_summary_print_loop(FILE *out, const rt_executive *ex, const rt_loop_wind
     fprintf(out, "feedback duplicates %llu, lockstep timeouts %llu\n",
             (unsigned long long)ex->bus->count.frames_duplicate, (unsigned long long)ex->bus->count.lockstep_timeouts);
     irb140_can_stats cs;
-    irb140_can_get_stats(ex->bus->bus, &cs);
+    memset(&cs, 0, sizeof cs);
+    if (ex->bus->canopen)
+        rt_co_bus_stats(ex->bus, &cs);
+    else
+        irb140_can_get_stats(ex->bus->bus, &cs);
     if (cs.inject_dropped || cs.inject_delayed || cs.inject_duplicated)
         fprintf(out, "bus fault injection: dropped %llu, delayed %llu, duplicated %llu, held at the end %llu\n",
                 (unsigned long long)cs.inject_dropped, (unsigned long long)cs.inject_delayed,

@@ -89,7 +89,7 @@ if(IRB140_BUILD_TESTS)
   # buses (tests/canopen/rt_interop.py: the dictionary, PDOs, heartbeats and CiA 402 state
   # machine of the slaves are the test's own): configuration in CiA 301 order, SYNC counter,
   # every RPDO against the executive's LCM log, quick stop at the exact cycle of an EMCY and
-  # of a heartbeat loss. Ports 47420-47425, LCM 7920-7922.
+  # of a heartbeat loss. Ports 47420-47429, LCM 7920-7923.
   set(interop ${PROJECT_BINARY_DIR}/venv/bin/python ${PROJECT_SOURCE_DIR}/tests/canopen/rt_interop.py
       --rt $<TARGET_FILE:irb140-rt> --bus-file ${PROJECT_SOURCE_DIR}/models/irb140-bus.yaml
       --types ${PROJECT_BINARY_DIR}/lcm_types/python)
@@ -98,6 +98,15 @@ if(IRB140_BUILD_TESTS)
   add_test(NAME rt_interop_python_slaves_heartbeat COMMAND ${interop} --scenario heartbeat --ports 47424,47425 --lcm-port 7922)
   set_tests_properties(rt_interop_python_slaves_normal rt_interop_python_slaves_emcy rt_interop_python_slaves_heartbeat
     PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 300 PASS_REGULAR_EXPRESSION " 0 failed" FAIL_REGULAR_EXPRESSION "FAIL" LABELS system)
+  if(NOT IRB140_SANITIZE)
+    # the master's cycle (SYNC, PDOs, heartbeats, EMCY and the fault it causes) allocates nothing
+    add_test(NAME rt_canopen_loop_allocation_free
+      COMMAND ${PROJECT_BINARY_DIR}/venv/bin/python ${PROJECT_SOURCE_DIR}/tests/canopen/rt_interop.py
+              --rt $<TARGET_FILE:irb140-rt-alloccheck> --alloc-check --bus-file ${PROJECT_SOURCE_DIR}/models/irb140-bus.yaml
+              --types ${PROJECT_BINARY_DIR}/lcm_types/python --scenario emcy --ports 47428,47429 --lcm-port 7923)
+    set_tests_properties(rt_canopen_loop_allocation_free PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 300
+      PASS_REGULAR_EXPRESSION " 0 failed" FAIL_REGULAR_EXPRESSION "FAIL" LABELS system)
+  endif()
   # --bus-file: a rate whose worst cycle does not fit a bus is refused with the numbers.
   add_test(NAME rt_canopen_refuses_rate_over_busload
     COMMAND irb140-rt --bus-file ${PROJECT_SOURCE_DIR}/models/irb140-bus.yaml

@@ -384,6 +384,8 @@ def main():
     ap.add_argument("--scenario", choices=["normal", "emcy", "heartbeat"], default="normal")
     ap.add_argument("--rate", type=float, default=500)
     ap.add_argument("--cycles", type=int, default=400)
+    ap.add_argument("--alloc-check", action="store_true",
+                    help="--rt is irb140-rt-alloccheck: its loop thread must make no allocator call")
     a = ap.parse_args()
     cfg = yaml.safe_load(open(a.bus_file))
     ports = [int(p) for p in a.ports.split(",")]
@@ -401,6 +403,9 @@ def main():
             seg.close()
         check("irb140-rt ran to the end", run.returncode in ((0,) if a.scenario == "normal" else (0, 3)),
               f"exit status {run.returncode}")
+        if a.alloc_check:
+            check("no allocator call on the loop thread after its start",
+                  "loop thread allocator calls after start: 0\n" in run.stdout)
         if a.scenario != "normal":
             who = f"node {EMCY_NODE}: EMCY 0x{EMCY_CODE:04X}" if a.scenario == "emcy" else f"node {HB_STOP_NODE} heartbeat lost"
             check(f"the fault names {who}", who in run.stdout + run.stderr)

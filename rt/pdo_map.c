@@ -92,3 +92,37 @@ uint32_t rt_pdo_map_entry_value(const rt_pdo_map *m, int k)
 {
     return IRB140_CO_PDO_MAP(m->entry[k].index, m->entry[k].subindex, m->entry[k].bits);
 }
+
+const char *rt_pdo_map_signal_name(uint16_t index, uint8_t sub, char *buf, size_t size)
+{
+    const irb140_co_od *od = profile_od();
+    const irb140_co_entry *e = od ? irb140_co_od_find(od, index, sub) : NULL;
+    snprintf(buf, size, "%s", e && e->name ? e->name : "Object");
+    size_t n = 0;
+    for (size_t k = 0; buf[k]; ++k) {
+        const char c = buf[k];
+        const int ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+        if (ok) buf[n++] = c;
+        else if (n > 0 && buf[n - 1] != '_') buf[n++] = '_';
+    }
+    while (n > 0 && buf[n - 1] == '_') --n;
+    buf[n] = 0;
+    return buf;
+}
+
+const char *rt_pdo_map_unit(uint16_t index)
+{
+    switch (index) {
+    case IRB140_402_POSITION_ACTUAL:
+    case IRB140_402_TARGET_POSITION: return "inc";
+    case IRB140_402_VELOCITY_ACTUAL:
+    case IRB140_402_TARGET_VELOCITY:
+    case IRB140_402_VELOCITY_OFFSET: return "inc/s";
+    case IRB140_402_TARGET_TORQUE:
+    case IRB140_402_TORQUE_ACTUAL:
+    case IRB140_402_TORQUE_OFFSET:
+    case IRB140_402_MAX_TORQUE:
+    case IRB140_402_CURRENT_ACTUAL: return "permille";
+    default: return "";
+    }
+}

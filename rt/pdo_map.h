@@ -28,6 +28,11 @@ int rt_pdo_map_build(const irb140_bus_pdo *pdo, int is_tpdo, int node, int posit
                      char *why, size_t size);
 /* The slot of `index` in the map, or -1. */
 int rt_pdo_map_slot(const rt_pdo_map *m, uint16_t index);
+/* A mapped object's DBC signal name: its CiA 402 name as an identifier ("Controlword",
+   "Position_actual_value"), written into buf[size]. */
+const char *rt_pdo_map_signal_name(uint16_t index, uint8_t sub, char *buf, size_t size);
+/* The unit on the bus of a CiA 402 object: "inc", "inc/s", "permille", "" (cia402.h). */
+const char *rt_pdo_map_unit(uint16_t index);
 /* The 0x1600/0x1A00 mapping entry k as written by SDO: index << 16 | sub << 8 | bits. */
 uint32_t rt_pdo_map_entry_value(const rt_pdo_map *m, int k);
 

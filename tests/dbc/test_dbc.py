@@ -14,9 +14,10 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--dump", required=True, help="the dump_frames program")
     ap.add_argument("--dbc", required=True)
+    ap.add_argument("--dump-arg", action="append", default=[], help="an argument of the dump program")
     a = ap.parse_args()
     db = cantools.database.load_file(a.dbc)
-    out = subprocess.run([a.dump], check=True, capture_output=True, text=True).stdout
+    out = subprocess.run([a.dump] + a.dump_arg, check=True, capture_output=True, text=True).stdout
     seen_sig, errors, frames = set(), [], 0
     for line in out.splitlines():
         rec = json.loads(line)

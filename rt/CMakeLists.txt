@@ -89,15 +89,23 @@ if(IRB140_BUILD_TESTS)
   # buses (tests/canopen/rt_interop.py: the dictionary, PDOs, heartbeats and CiA 402 state
   # machine of the slaves are the test's own): configuration in CiA 301 order, SYNC counter,
   # every RPDO against the executive's LCM log, quick stop at the exact cycle of an EMCY and
-  # of a heartbeat loss. Ports 47420-47429, LCM 7920-7923.
+  # of a heartbeat loss. Ports 47420-47439, LCM 7920-7929.
   set(interop ${PROJECT_BINARY_DIR}/venv/bin/python ${PROJECT_SOURCE_DIR}/tests/canopen/rt_interop.py
       --rt $<TARGET_FILE:irb140-rt> --bus-file ${PROJECT_SOURCE_DIR}/models/irb140-bus.yaml
       --types ${PROJECT_BINARY_DIR}/lcm_types/python)
   add_test(NAME rt_interop_python_slaves_normal COMMAND ${interop} --scenario normal --ports 47420,47421 --lcm-port 7920)
   add_test(NAME rt_interop_python_slaves_emcy COMMAND ${interop} --scenario emcy --ports 47422,47423 --lcm-port 7921)
   add_test(NAME rt_interop_python_slaves_heartbeat COMMAND ${interop} --scenario heartbeat --ports 47424,47425 --lcm-port 7922)
+  # the position and velocity modes: 607Ah / 60FFh from the logged reference, 60B2h = tau
+  add_test(NAME rt_interop_python_slaves_csp COMMAND ${interop} --scenario normal --mode CSP --ports 47430,47431 --lcm-port 7924)
+  add_test(NAME rt_interop_python_slaves_csv COMMAND ${interop} --scenario normal --mode CSV --ports 47432,47433 --lcm-port 7925)
+  # boot failures name node, object and what was expected: a wrong product code 1018h.2, an
+  # SDO abort (6060h read-only in the slave's dictionary); no SYNC is ever sent
+  add_test(NAME rt_interop_python_slaves_bad_identity COMMAND ${interop} --scenario bad_identity --ports 47434,47435 --lcm-port 7926)
+  add_test(NAME rt_interop_python_slaves_sdo_abort COMMAND ${interop} --scenario sdo_abort --ports 47436,47437 --lcm-port 7927)
   set_tests_properties(rt_interop_python_slaves_normal rt_interop_python_slaves_emcy rt_interop_python_slaves_heartbeat
-    PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 300 PASS_REGULAR_EXPRESSION " 0 failed" FAIL_REGULAR_EXPRESSION "FAIL" LABELS system)
+    rt_interop_python_slaves_csp rt_interop_python_slaves_csv rt_interop_python_slaves_bad_identity
+    rt_interop_python_slaves_sdo_abort PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 300 PASS_REGULAR_EXPRESSION " 0 failed" FAIL_REGULAR_EXPRESSION "FAIL" LABELS system)
   if(NOT IRB140_SANITIZE)
     # the master's cycle (SYNC, PDOs, heartbeats, EMCY and the fault it causes) allocates nothing
     add_test(NAME rt_canopen_loop_allocation_free

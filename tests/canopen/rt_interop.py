@@ -9,6 +9,10 @@ answers a SYNC with the TPDOs its own dictionary says are due (transmission type
 start), and each bus ends its answer with a TIME frame (lockstep). Heartbeats go every 0x1017
 ms of simulated time (SYNCs x 0x1006).
 
+Scenarios: normal (also --mode CSP / CSV), emcy, heartbeat, and two boots that must fail
+(bad_identity: a product code 0x141; sdo_abort: 6060h read-only), each refused with node,
+object and expected value named, before any SYNC.
+
 Checks, against the bus file (read with PyYAML) and CiA 301 / CiA 402:
   * every object the master wrote is in the slave's dictionary with the bus file's value, and
     the writes came in CiA 301 order (each PDO invalid, mapping cleared, entries, count,
@@ -42,6 +46,12 @@ Q0 = [0.1, -0.2, 0.3, 0.05, 0.5, -0.1]  # rad: where the slaves' joints stand
 ENC_INC, ENC_REV, GEAR_MOTOR, GEAR_SHAFT, RATED_TORQUE = 4096, 1, 100, 1, 2000  # 0x608F, 0x6091, 0x6076 (mN·m)
 EMCY_SYNC, EMCY_NODE, EMCY_CODE = 150, 3, 0x2310
 HB_STOP_NODE = 5
+BAD_ID_NODE, ABORT_NODE = 4, 2
+# scenarios whose boot must fail, and the reason the executive must give (node, object, expected)
+BOOT_FAILURES = {
+    "bad_identity": f"node {BAD_ID_NODE}: 1018h.2 (product code) is 0x141, expected 0x140 (bus file)",
+    "sdo_abort": f"node {ABORT_NODE}: SDO download 6060h.0: abort 0x06010002 (",
+}
 results = {"passed": 0, "failed": 0}
 
 
@@ -71,8 +81,10 @@ def record(od, index, name, members, kind=ODRecord, count_access="ro"):
     od.add_object(r)
 
 
-def drive_dictionary(node):
+def drive_dictionary(node, scenario):
     od = ObjectDictionary()
+    mode_access = "ro" if scenario == "sdo_abort" and node == ABORT_NODE else "rw"
+    product = 0x141 if scenario == "bad_identity" and node == BAD_ID_NODE else 0x140
     for index, name, dtype, default, access in [
             (0x1000, "Device type", dt.UNSIGNED32, 0x00020192, "ro"),
             (0x1006, "Communication cycle period", dt.UNSIGNED32, 0, "rw"),
@@ -83,7 +95,7 @@ def drive_dictionary(node):
             (0x6041, "Statusword", dt.UNSIGNED16, 0x0040, "ro"),
             (0x605A, "Quick stop option code", dt.INTEGER16, 2, "rw"),
             (0x605E, "Fault reaction option code", dt.INTEGER16, 2, "rw"),
-            (0x6060, "Modes of operation", dt.INTEGER8, 0, "rw"),
+            (0x6060, "Modes of operation", dt.INTEGER8, 0, mode_access),
             (0x6064, "Position actual value", dt.INTEGER32, 0, "ro"),
             (0x6065, "Following error window", dt.UNSIGNED32, 0, "rw"),
             (0x6066, "Following error time out", dt.UNSIGNED16, 0, "rw"),
@@ -96,7 +108,7 @@ def drive_dictionary(node):
             (0x60FF, "Target velocity", dt.INTEGER32, 0, "rw")]:
         od.add_object(var(index, 0, name, dtype, default, access))
     record(od, 0x1016, "Consumer heartbeat time", [("Consumer heartbeat time 1", dt.UNSIGNED32, 0)], ODArray)
-    record(od, 0x1018, "Identity", [("Vendor-ID", dt.UNSIGNED32, 0), ("Product code", dt.UNSIGNED32, 0x140),
+    record(od, 0x1018, "Identity", [("Vendor-ID", dt.UNSIGNED32, 0), ("Product code", dt.UNSIGNED32, product),
                                     ("Revision number", dt.UNSIGNED32, 0x00010003),
                                     ("Serial number", dt.UNSIGNED32, node)])
     record(od, 0x608F, "Position encoder resolution", [("Encoder increments", dt.UNSIGNED32, ENC_INC),
@@ -143,9 +155,9 @@ def next_state(state, cw):
 
 
 class Slave:
-    def __init__(self, node, position, network):
+    def __init__(self, node, position, network, scenario):
         self.id, self.position, self.net = node, position, network
-        self.local = canopen.LocalNode(node, drive_dictionary(node))
+        self.local = canopen.LocalNode(node, drive_dictionary(node, scenario))
         self.local._write_callbacks.remove(self.local.nmt.on_write)  # heartbeats in simulated time, below
         self.writes = []
         self.local.add_write_callback(self.on_write)
@@ -158,7 +170,8 @@ class Slave:
         self.syncs = 0            # SYNCs seen in OPERATIONAL
         self.last_hb_sync = None  # the SYNC count of the last heartbeat
         self.hb_stopped = False
-        self.rpdos = []           # (SYNC count, control word, target torque or None)
+        self.rpdos = []           # (SYNC count, control word, target torque 6071h or torque offset 60B2h)
+        self.targets = []         # (SYNC count, control word, 607Ah, 60FFh)
         self.tpdo_started, self.tpdo_count = {}, {}
         self.increments = round(Q0[node - 1] * ENC_INC * GEAR_MOTOR / (2 * math.pi * ENC_REV * GEAR_SHAFT))
 
@@ -208,7 +221,8 @@ class Slave:
         self.state = next_state(self.state, cw)
         if self.state == OE and self.enabled_at is None:
             self.enabled_at = self.syncs
-        self.rpdos.append((self.syncs, cw, values.get(0x6071)))
+        self.rpdos.append((self.syncs, cw, values.get(0x6071, values.get(0x60B2))))
+        self.targets.append((self.syncs, cw, values.get(0x607A), values.get(0x60FF)))
 
     def value_of(self, index):
         return {0x6041: self.state | 0x0200, 0x6064: self.increments}.get(index, 0)
@@ -258,7 +272,7 @@ class Segment:
         self.net = canopen.Network(self.bus)
         self.net.connect()
         self.scenario = scenario
-        self.slaves = [Slave(n, p, self.net) for p, n in enumerate(nodes, start=1)]
+        self.slaves = [Slave(n, p, self.net, scenario) for p, n in enumerate(nodes, start=1)]
         self.counters, self.lock = [], threading.Lock()
         self.net.subscribe(0x080, self.on_sync)
 
@@ -333,6 +347,18 @@ def round_half_away(x):
     return int(math.copysign(math.floor(abs(x) + 0.5), x))
 
 
+def check_targets(mode, s, log):
+    """CSP: 607Ah = the reference position q_des in increments; CSV: 60FFh = q̇_des (operating)."""
+    inc_per_rad = ENC_INC * GEAR_MOTOR / (2 * math.pi * ENC_REV * GEAR_SHAFT)
+    operating = [(k, p, v) for k, cw, p, v in s.targets if cw == 0x000F and k - 1 in log]
+    if mode == "CSP":
+        wrong = [(k, p) for k, p, v in operating if p != round_half_away(log[k - 1].q_des[s.id - 1] * inc_per_rad)]
+    else:
+        wrong = [(k, v) for k, p, v in operating if v != round_half_away(log[k - 1].qd_des[s.id - 1] * inc_per_rad)]
+    check(f"node {s.id}: {mode} targets = logged reference in increments", operating and not wrong,
+          f"{len(operating)} operating RPDOs, wrong {wrong[:5]}")
+
+
 def check_run(cfg, segments, log, rate_hz, scenario):
     slaves = {s.id: s for seg in segments for s in seg.slaves}
     for seg in segments:
@@ -364,6 +390,8 @@ def check_run(cfg, segments, log, rate_hz, scenario):
         wrong = [(k, t, log[k - 1].tau_cmd[s.id - 1]) for k, cw, t in matched
                  if t != round_half_away(log[k - 1].tau_cmd[s.id - 1] / nm_per_permille)]
         check(f"node {s.id}: RPDO target torque = logged tau_cmd in per-mille", not wrong, f"{wrong[:5]}")
+        if cfg["drives"]["mode"] in ("CSP", "CSV"):
+            check_targets(cfg["drives"]["mode"], s, log)
         if fault_sync is None:
             check(f"node {s.id}: reached OPERATION ENABLED", s.enabled_at is not None, f"state 0x{s.state:04X}")
             check(f"node {s.id}: no quick stop", all(cw != 0x0002 for _, cw, _ in s.rpdos))
@@ -381,7 +409,9 @@ def main():
     ap.add_argument("--ports", required=True, help="P1,P2: the two buses")
     ap.add_argument("--lcm-port", required=True)
     ap.add_argument("--types", required=True, help="lcm-gen Python types")
-    ap.add_argument("--scenario", choices=["normal", "emcy", "heartbeat"], default="normal")
+    ap.add_argument("--scenario", choices=["normal", "emcy", "heartbeat", "bad_identity", "sdo_abort"],
+                    default="normal")
+    ap.add_argument("--mode", choices=["CST", "CSP", "CSV"], help="irb140-rt --mode (default: the bus file's)")
     ap.add_argument("--rate", type=float, default=500)
     ap.add_argument("--cycles", type=int, default=400)
     ap.add_argument("--alloc-check", action="store_true",
@@ -396,11 +426,20 @@ def main():
                 "--rate", str(a.rate), "--lockstep", "--lockstep-guard", "2000", "--activate",
                 "--duration", str(a.cycles / a.rate), "--priority", "0", "-q",
                 "--lcm", f"udpm://239.255.76.67:{a.lcm_port}?ttl=0", "--log", log_path]
+        if a.mode:
+            argv += ["--mode", a.mode]
+            cfg["drives"]["mode"] = a.mode
         print(" ".join(argv))
         run = subprocess.run(argv, capture_output=True, text=True, timeout=300)
         print(run.stdout[-3000:], run.stderr[-3000:])
         for seg in segments:
             seg.close()
+        if a.scenario in BOOT_FAILURES:
+            check("irb140-rt refused to start", run.returncode == 1, f"exit status {run.returncode}")
+            check(f"the reason: {BOOT_FAILURES[a.scenario]}", BOOT_FAILURES[a.scenario] in run.stderr)
+            check("no SYNC was sent", all(not seg.counters for seg in segments))
+            print(f"{results['passed']} checks passed, {results['failed']} failed")
+            return 1 if results["failed"] else 0
         check("irb140-rt ran to the end", run.returncode in ((0,) if a.scenario == "normal" else (0, 3)),
               f"exit status {run.returncode}")
         if a.alloc_check:

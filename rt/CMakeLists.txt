@@ -31,7 +31,7 @@ set_target_properties(irb140-cmd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_B
 
 if(IRB140_BUILD_TESTS)
   # Unit tests of the executive's parts (CMocka, with the library's tests/testutil.h)
-  foreach(name test_rt_lifecycle test_rt_timing_stats)
+  foreach(name test_rt_lifecycle test_rt_timing_stats test_rt_pdo_map)
     add_executable(${name} tests/${name}.c)
     target_link_libraries(${name} PRIVATE irb140_testutil irb140_rt_core)
     add_test(NAME ${name} COMMAND ${name})

@@ -89,7 +89,7 @@ if(IRB140_BUILD_TESTS)
   # buses (tests/canopen/rt_interop.py: the dictionary, PDOs, heartbeats and CiA 402 state
   # machine of the slaves are the test's own): configuration in CiA 301 order, SYNC counter,
   # every RPDO against the executive's LCM log, quick stop at the exact cycle of an EMCY and
-  # of a heartbeat loss. Ports 47420-47439, LCM 7920-7929.
+  # of a heartbeat loss. Ports 47420-47441, LCM 7920-7929.
   set(interop ${PROJECT_BINARY_DIR}/venv/bin/python ${PROJECT_SOURCE_DIR}/tests/canopen/rt_interop.py
       --rt $<TARGET_FILE:irb140-rt> --bus-file ${PROJECT_SOURCE_DIR}/models/irb140-bus.yaml
       --types ${PROJECT_BINARY_DIR}/lcm_types/python)
@@ -99,13 +99,16 @@ if(IRB140_BUILD_TESTS)
   # the position and velocity modes: 607Ah / 60FFh from the logged reference, 60B2h = tau
   add_test(NAME rt_interop_python_slaves_csp COMMAND ${interop} --scenario normal --mode CSP --ports 47430,47431 --lcm-port 7924)
   add_test(NAME rt_interop_python_slaves_csv COMMAND ${interop} --scenario normal --mode CSV --ports 47432,47433 --lcm-port 7925)
+  # an error frame on bus B (error-passive, bus-off): quick stop from that cycle, the bus named
+  add_test(NAME rt_interop_python_slaves_error_passive COMMAND ${interop} --scenario error_passive --ports 47438,47439 --lcm-port 7928)
+  add_test(NAME rt_interop_python_slaves_bus_off COMMAND ${interop} --scenario bus_off --ports 47440,47441 --lcm-port 7929)
   # boot failures name node, object and what was expected: a wrong product code 1018h.2, an
   # SDO abort (6060h read-only in the slave's dictionary); no SYNC is ever sent
   add_test(NAME rt_interop_python_slaves_bad_identity COMMAND ${interop} --scenario bad_identity --ports 47434,47435 --lcm-port 7926)
   add_test(NAME rt_interop_python_slaves_sdo_abort COMMAND ${interop} --scenario sdo_abort --ports 47436,47437 --lcm-port 7927)
   set_tests_properties(rt_interop_python_slaves_normal rt_interop_python_slaves_emcy rt_interop_python_slaves_heartbeat
     rt_interop_python_slaves_csp rt_interop_python_slaves_csv rt_interop_python_slaves_bad_identity
-    rt_interop_python_slaves_sdo_abort PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 300 PASS_REGULAR_EXPRESSION " 0 failed" FAIL_REGULAR_EXPRESSION "FAIL" LABELS system)
+    rt_interop_python_slaves_sdo_abort rt_interop_python_slaves_error_passive rt_interop_python_slaves_bus_off PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 300 PASS_REGULAR_EXPRESSION " 0 failed" FAIL_REGULAR_EXPRESSION "FAIL" LABELS system)
   if(NOT IRB140_SANITIZE)
     # the master's cycle (SYNC, PDOs, heartbeats, EMCY and the fault it causes) allocates nothing
     add_test(NAME rt_canopen_loop_allocation_free
@@ -120,7 +123,8 @@ if(IRB140_BUILD_TESTS)
     COMMAND irb140-rt --bus-file ${PROJECT_SOURCE_DIR}/models/irb140-bus.yaml
             --bus udp://239.255.40.1:47426,udp://239.255.40.1:47427 --rate 1000 --duration 0.1 --priority 0 -q)
   set_tests_properties(rt_canopen_refuses_rate_over_busload PROPERTIES
-    PASS_REGULAR_EXPRESSION "error: bus A .*worst [0-9.]+ us of the 1000.0 us period .*does not fit; at most [0-9]+ Hz")
+    PASS_REGULAR_EXPRESSION "error: bus A .*worst [0-9.]+ us of the 1000.0 us period .*does not fit; at most [0-9]+ Hz"
+    FAIL_REGULAR_EXPRESSION "irb140-rt: boot|booted") # a rate accepted would go on to the boot
   # Root is needed for the real-time setup only: --user leaves it before the first cycle.
   add_test(NAME rt_drops_root
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/drop_root.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 47407 7907)

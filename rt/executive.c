@@ -296,12 +296,12 @@ void rt_exec_request_disable(rt_executive *ex)
 static int safety_violation(rt_executive *ex, char *why, size_t size)
 {
     const irb140_model *m = ex->model;
-    if (ex->bus->count.bus_off) {
-        snprintf(why, size, "CAN bus-off");
+    if (ex->bus->comm_fault[0]) { /* the CANopen master's: EMCY, heartbeat, error-passive, bus-off (node or bus named) */
+        snprintf(why, size, "%s", ex->bus->comm_fault);
         return 1;
     }
-    if (ex->bus->comm_fault[0]) { /* the CANopen master's: EMCY, heartbeat, error-passive (node named) */
-        snprintf(why, size, "%s", ex->bus->comm_fault);
+    if (ex->bus->count.bus_off) {
+        snprintf(why, size, "CAN bus-off");
         return 1;
     }
     for (int i = 0; i < m->dof; ++i) {

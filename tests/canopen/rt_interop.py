@@ -9,7 +9,8 @@ answers a SYNC with the TPDOs its own dictionary says are due (transmission type
 start), and each bus ends its answer with a TIME frame (lockstep). Heartbeats go every 0x1017
 ms of simulated time (SYNCs x 0x1006).
 
-Scenarios: normal (also --mode CSP / CSV), emcy, heartbeat, and two boots that must fail
+Scenarios: normal (also --mode CSP / CSV), emcy, heartbeat, error_passive and bus_off (an
+error frame on bus B in its answer to SYNC 120: quick stop from that cycle on), and two boots that must fail
 (bad_identity: a product code 0x141; sdo_abort: 6060h read-only), each refused with node,
 object and expected value named, before any SYNC.
 
@@ -47,6 +48,10 @@ ENC_INC, ENC_REV, GEAR_MOTOR, GEAR_SHAFT, RATED_TORQUE = 4096, 1, 100, 1, 2000  
 EMCY_SYNC, EMCY_NODE, EMCY_CODE = 150, 3, 0x2310
 HB_STOP_NODE = 5
 BAD_ID_NODE, ABORT_NODE = 4, 2
+# error frames (linux/can/error.h classes): CRTL 0x004 with data[1] TX_PASSIVE 0x20, BUSOFF 0x040
+ERROR_BUS, ERROR_SYNC = "B", 120
+ERROR_FRAMES = {"error_passive": (0x004, bytes([0, 0x20, 0, 0, 0, 0, 128, 0])),
+                "bus_off": (0x040, bytes(8))}
 # scenarios whose boot must fail, and the reason the executive must give (node, object, expected)
 BOOT_FAILURES = {
     "bad_identity": f"node {BAD_ID_NODE}: 1018h.2 (product code) is 0x141, expected 0x140 (bus file)",
@@ -267,7 +272,8 @@ class Slave:
 class Segment:
     """One bus: its slaves answer each SYNC, then TIME (the answer's end in lockstep)."""
 
-    def __init__(self, port, nodes, scenario):
+    def __init__(self, port, nodes, scenario, name):
+        self.name = name
         self.bus = can.Bus(interface="udp_multicast", channel=GROUP, port=port, hop_limit=0)
         self.net = canopen.Network(self.bus)
         self.net.connect()
@@ -281,6 +287,9 @@ class Segment:
         self.counters.append(counter)
         for s in self.slaves:
             s.on_sync(counter, self.scenario)
+        if self.scenario in ERROR_FRAMES and self.name == ERROR_BUS and len(self.counters) == ERROR_SYNC:
+            classes, data = ERROR_FRAMES[self.scenario]
+            self.bus.send(can.Message(arbitration_id=classes, data=data, is_error_frame=True, is_extended_id=False))
         period_us = self.slaves[0].u(0x1006, 0)
         ms = len(self.counters) * period_us // 1000
         self.net.send_message(0x100, struct.pack("<IH", ms % 86400000, ms // 86400000))
@@ -378,6 +387,8 @@ def check_run(cfg, segments, log, rate_hz, scenario):
     fault_sync = None
     if scenario == "emcy":
         fault_sync = EMCY_SYNC
+    elif scenario in ERROR_FRAMES:
+        fault_sync = ERROR_SYNC
     elif scenario == "heartbeat":
         last = slaves[HB_STOP_NODE].last_hb_sync
         timeout_ms = cfg["master"]["heartbeat_timeout_ms"]
@@ -409,7 +420,8 @@ def main():
     ap.add_argument("--ports", required=True, help="P1,P2: the two buses")
     ap.add_argument("--lcm-port", required=True)
     ap.add_argument("--types", required=True, help="lcm-gen Python types")
-    ap.add_argument("--scenario", choices=["normal", "emcy", "heartbeat", "bad_identity", "sdo_abort"],
+    ap.add_argument("--scenario", choices=["normal", "emcy", "heartbeat", "error_passive", "bus_off", "bad_identity",
+                                           "sdo_abort"],
                     default="normal")
     ap.add_argument("--mode", choices=["CST", "CSP", "CSV"], help="irb140-rt --mode (default: the bus file's)")
     ap.add_argument("--rate", type=float, default=500)
@@ -419,7 +431,7 @@ def main():
     a = ap.parse_args()
     cfg = yaml.safe_load(open(a.bus_file))
     ports = [int(p) for p in a.ports.split(",")]
-    segments = [Segment(port, bus["nodes"], a.scenario) for port, bus in zip(ports, cfg["buses"])]
+    segments = [Segment(port, bus["nodes"], a.scenario, bus["name"]) for port, bus in zip(ports, cfg["buses"])]
     with tempfile.TemporaryDirectory() as tmp:
         log_path = os.path.join(tmp, "run.lcm")
         argv = [a.rt, "--bus-file", a.bus_file, "--bus", ",".join(f"udp://{GROUP}:{p}" for p in ports),
@@ -446,7 +458,8 @@ def main():
             check("no allocator call on the loop thread after its start",
                   "loop thread allocator calls after start: 0\n" in run.stdout)
         if a.scenario != "normal":
-            who = f"node {EMCY_NODE}: EMCY 0x{EMCY_CODE:04X}" if a.scenario == "emcy" else f"node {HB_STOP_NODE} heartbeat lost"
+            who = {"emcy": f"node {EMCY_NODE}: EMCY 0x{EMCY_CODE:04X}", "heartbeat": f"node {HB_STOP_NODE} heartbeat lost",
+                   "error_passive": f"bus {ERROR_BUS}: CAN error-passive (tx errors 128", "bus_off": f"bus {ERROR_BUS}: CAN bus-off"}[a.scenario]
             check(f"the fault names {who}", who in run.stdout + run.stderr)
         log = read_lcm_log(log_path, a.types) if os.path.exists(log_path) else {}
         check("the LCM log has the cycles", len(log) >= a.cycles // 2, f"{len(log)} cycles")

@@ -22,8 +22,8 @@ if(TARGET irb140_rt_core)
                 ${CMAKE_CURRENT_BINARY_DIR}/irb140-bus-${mode}.dbc ${mode}
                 ${PROJECT_BINARY_DIR}/venv/bin/python ${PROJECT_SOURCE_DIR}/tests/dbc/test_dbc.py
                 $<TARGET_FILE:irb140-dbc-pdo-dump>)
-      set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 120
-        PASS_REGULAR_EXPRESSION " 0 mismatches" LABELS system)
+      # the exit status is the check (test_dbc.py exits 1 on any mismatch)
+      set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 120 LABELS system)
     endforeach()
   endif()
 endif()

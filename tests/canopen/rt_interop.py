@@ -426,6 +426,8 @@ def main():
     ap.add_argument("--mode", choices=["CST", "CSP", "CSV"], help="irb140-rt --mode (default: the bus file's)")
     ap.add_argument("--rate", type=float, default=500)
     ap.add_argument("--cycles", type=int, default=400)
+    ap.add_argument("--realtime", action="store_true",
+                    help="by hand only: without --lockstep (timing-dependent: no ctest runs it)")
     ap.add_argument("--alloc-check", action="store_true",
                     help="--rt is irb140-rt-alloccheck: its loop thread must make no allocator call")
     a = ap.parse_args()
@@ -438,6 +440,8 @@ def main():
                 "--rate", str(a.rate), "--lockstep", "--lockstep-guard", "2000", "--activate",
                 "--duration", str(a.cycles / a.rate), "--priority", "0", "-q",
                 "--lcm", f"udpm://239.255.76.67:{a.lcm_port}?ttl=0", "--log", log_path]
+        if a.realtime:
+            argv = [x for x in argv if x not in ("--lockstep",)] + ["--missing-limit", "100"]
         if a.mode:
             argv += ["--mode", a.mode]
             cfg["drives"]["mode"] = a.mode

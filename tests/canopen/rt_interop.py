@@ -177,6 +177,8 @@ class Slave:
         self.hb_stopped = False
         self.rpdos = []           # (SYNC count, control word, target torque 6071h or torque offset 60B2h)
         self.targets = []         # (SYNC count, control word, 607Ah, 60FFh)
+        self.torque_permille = 0
+        self.sent = {}            # SYNC count -> {TPDO number: {object: value}}
         self.tpdo_started, self.tpdo_count = {}, {}
         self.increments = round(Q0[node - 1] * ENC_INC * GEAR_MOTOR / (2 * math.pi * ENC_REV * GEAR_SHAFT))
 
@@ -227,13 +229,21 @@ class Slave:
         if self.state == OE and self.enabled_at is None:
             self.enabled_at = self.syncs
         self.rpdos.append((self.syncs, cw, values.get(0x6071, values.get(0x60B2))))
+        self.torque_permille = values.get(0x6071, values.get(0x60B2, 0))
         self.targets.append((self.syncs, cw, values.get(0x607A), values.get(0x60FF)))
 
     def value_of(self, index):
-        return {0x6041: self.state | 0x0200, 0x6064: self.increments}.get(index, 0)
+        """The feedback: a fixed position, a velocity that changes every SYNC (so that each TPDO2
+        is told apart), the torque actual = the last target torque (an ideal torque loop)."""
+        return {0x6041: self.state | 0x0200, 0x6064: self.increments, 0x606C: self.velocity(),
+                0x6077: self.torque_permille}.get(index, 0)
+
+    def velocity(self):
+        return 100 * self.syncs * (1 if self.id % 2 else -1)
 
     def tpdo(self, k):
         entries, payload = self.mapping(0x1A00 + k), b""
+        self.sent.setdefault(self.syncs, {})[k + 1] = {e >> 16: self.value_of(e >> 16) for e in entries}
         for entry in entries:
             index, bits = entry >> 16, entry & 0xFF
             payload += (self.value_of(index) & ((1 << bits) - 1)).to_bytes(bits // 8, "little")
@@ -333,10 +343,12 @@ def expected_writes(cfg, node, position, rate_hz):
     return w
 
 
-def read_lcm_log(path, types_dir):
-    """controller_state_t by cycle from an LCM log (the log's event format, decoded by lcm-gen's type)."""
+def read_lcm_log(path, types_dir, channel_wanted="IRB140_CONTROLLER_STATE"):
+    """controller_state_t (or joint_state_t) by cycle from an LCM log (the log's event format,
+    decoded by lcm-gen's type)."""
     sys.path.insert(0, types_dir)
-    from irb140_msg import controller_state_t
+    from irb140_msg import controller_state_t, joint_state_t
+    kind = controller_state_t if channel_wanted == "IRB140_CONTROLLER_STATE" else joint_state_t
     out, data = {}, open(path, "rb").read()
     pos = 0
     while pos + 28 <= len(data):
@@ -346,8 +358,8 @@ def read_lcm_log(path, types_dir):
         channel = data[pos + 28:pos + 28 + clen].decode()
         body = data[pos + 28 + clen:pos + 28 + clen + dlen]
         pos += 28 + clen + dlen
-        if channel == "IRB140_CONTROLLER_STATE":
-            msg = controller_state_t.decode(body)
+        if channel == channel_wanted:
+            msg = kind.decode(body)
             out[msg.cycle] = msg
     return out
 
@@ -368,7 +380,32 @@ def check_targets(mode, s, log):
           f"{len(operating)} operating RPDOs, wrong {wrong[:5]}")
 
 
-def check_run(cfg, segments, log, rate_hz, scenario):
+def check_feedback(cfg, s, joints):
+    """The executive's logged joint state against what the slave sent: q from 6064h, τ from
+    6077h (per SYNC, TPDO1), q̇ from 606Ch of the last TPDO2, which must come at the SYNCs
+    p, p + 4, ... (transmission type 4, sync start = the position p on the bus)."""
+    rad_per_inc = 2 * math.pi * ENC_REV / ENC_INC / (GEAR_MOTOR / GEAR_SHAFT)
+    nm_per_permille = RATED_TORQUE * 1e-6 * GEAR_MOTOR / GEAR_SHAFT
+    tpdo2 = sorted(k for k, t in s.sent.items() if 2 in t)
+    check(f"node {s.id}: TPDO2 at SYNC {s.position}, {s.position + 4}, ...",
+          tpdo2 and tpdo2 == list(range(s.position, tpdo2[-1] + 1, 4)), f"{tpdo2[:6]}")
+    close = lambda a, b: abs(a - b) <= 1e-12 * max(1.0, abs(b))
+    wrong, velocity = [], 0
+    for k in sorted(s.sent):
+        if 2 in s.sent[k]:
+            velocity = s.sent[k][2][0x606C]
+        j = joints.get(k - 1)
+        if j is None or 1 not in s.sent[k]:
+            continue
+        i = s.id - 1
+        want = (s.sent[k][1][0x6064] * rad_per_inc, velocity * rad_per_inc, s.sent[k][1][0x6077] * nm_per_permille)
+        if not (close(j.q[i], want[0]) and close(j.qd[i], want[1]) and close(j.torque[i], want[2])):
+            wrong.append((k, (j.q[i], j.qd[i], j.torque[i]), want))
+    check(f"node {s.id}: logged q, q̇, τ = 6064h, 606Ch, 6077h scaled (every cycle)", not wrong and len(joints) > 0,
+          f"{wrong[:3]}")
+
+
+def check_run(cfg, segments, log, rate_hz, scenario, joints):
     slaves = {s.id: s for seg in segments for s in seg.slaves}
     for seg in segments:
         for s in seg.slaves:
@@ -401,6 +438,7 @@ def check_run(cfg, segments, log, rate_hz, scenario):
         wrong = [(k, t, log[k - 1].tau_cmd[s.id - 1]) for k, cw, t in matched
                  if t != round_half_away(log[k - 1].tau_cmd[s.id - 1] / nm_per_permille)]
         check(f"node {s.id}: RPDO target torque = logged tau_cmd in per-mille", not wrong, f"{wrong[:5]}")
+        check_feedback(cfg, s, joints)
         if cfg["drives"]["mode"] in ("CSP", "CSV"):
             check_targets(cfg["drives"]["mode"], s, log)
         if fault_sync is None:
@@ -467,7 +505,11 @@ def main():
             check(f"the fault names {who}", who in run.stdout + run.stderr)
         log = read_lcm_log(log_path, a.types) if os.path.exists(log_path) else {}
         check("the LCM log has the cycles", len(log) >= a.cycles // 2, f"{len(log)} cycles")
-        check_run(cfg, segments, log, a.rate, a.scenario)
+        joints = read_lcm_log(log_path, a.types, "IRB140_JOINT_STATE") if os.path.exists(log_path) else {}
+        check_run(cfg, segments, log, a.rate, a.scenario, joints)
+        if a.scenario == "normal":
+            for name in ("feedback frames lost 0,", "feedback duplicates 0,", "lockstep timeouts 0"):
+                check(f"executive summary: {name.strip(',')}", a.realtime or name in run.stdout)
     print(f"{results['passed']} checks passed, {results['failed']} failed")
     return 1 if results["failed"] else 0
 

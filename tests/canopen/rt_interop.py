@@ -291,6 +291,8 @@ class Segment:
         self.slaves = [Slave(n, p, self.net, scenario) for p, n in enumerate(nodes, start=1)]
         self.counters, self.lock = [], threading.Lock()
         self.net.subscribe(0x080, self.on_sync)
+        self.master_heartbeats = []  # the SYNC count when the master's heartbeat came
+        self.net.subscribe(0x77F, lambda can_id, data, t: self.master_heartbeats.append((len(self.counters), bytes(data))))
 
     def on_sync(self, can_id, data, timestamp):
         counter = data[0] if data else 0
@@ -417,6 +419,11 @@ def check_run(cfg, segments, log, rate_hz, scenario, joints):
                 final[(index, sub)] = value
             bad = [(hex(i), j) for (i, j), v in final.items() if s.u(i, j) != v]
             check(f"node {s.id}: configuration in its dictionary", not bad, f"differs at {bad}")
+        every = round(cfg["master"]["heartbeat_ms"] * rate_hz / 1000)
+        hb = seg.master_heartbeats
+        check(f"bus {seg.name}: master heartbeat 0x77F = 05h every {every} SYNCs ({cfg['master']['heartbeat_ms']} ms)",
+              len(hb) > 3 and all(d == b"\x05" for _, d in hb) and
+              all(b[0] - a[0] == every for a, b in zip(hb, hb[1:])), f"{hb[:6]}")
         n = cfg["sync"]["counter_overflow"]
         check(f"bus {seg.slaves[0].id}..: SYNC counter 1..{n}", len(seg.counters) > 2 * n and
               all(c == i % n + 1 for i, c in enumerate(seg.counters)), f"{seg.counters[:30]}")

@@ -54,7 +54,8 @@ static const char rt_usage_text[] =
     "Examples:\n"
     "  irb140-plant --lockstep & irb140-rt --lockstep --activate --start --exit-when-done\n"
     "  irb140-rt --controller pid --log run.lcm --activate          # then command it over LCM\n"
-    "  irb140-rt --bus udp://239.255.40.1:47001 --rate 500 --duration 10\n";
+    "  irb140-rt --bus udp://239.255.40.1:47001 --rate 500 --duration 10\n"
+    "  irb140-rt --bus-file models/irb140-bus.yaml --rate 500 --mode CSP --activate   # CiA 402 drives\n";
 
 enum { O_WAITS = 256, O_PRIO, O_CPU, O_ACT, O_START, O_EXIT, O_TELE, O_MISSING, O_STATS, O_BITRATE,
        O_IGNORE_BL, O_USER, O_CPU_LAT, O_WAKE_EARLY, O_BUS_FILE, O_MODE, O_GUARD, O_VBOOT };

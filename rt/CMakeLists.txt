@@ -89,7 +89,7 @@ if(IRB140_BUILD_TESTS)
   # buses (tests/canopen/rt_interop.py: the dictionary, PDOs, heartbeats and CiA 402 state
   # machine of the slaves are the test's own): configuration in CiA 301 order, SYNC counter,
   # every RPDO against the executive's LCM log, quick stop at the exact cycle of an EMCY and
-  # of a heartbeat loss. Ports 47420-47441, LCM 7920-7929.
+  # of a heartbeat loss. Ports 47420-47443, LCM 7920-7930.
   set(interop ${PROJECT_BINARY_DIR}/venv/bin/python ${PROJECT_SOURCE_DIR}/tests/canopen/rt_interop.py
       --rt $<TARGET_FILE:irb140-rt> --bus-file ${PROJECT_SOURCE_DIR}/models/irb140-bus.yaml
       --types ${PROJECT_BINARY_DIR}/lcm_types/python)
@@ -99,6 +99,7 @@ if(IRB140_BUILD_TESTS)
   # the position and velocity modes: 607Ah / 60FFh from the logged reference, 60B2h = tau
   add_test(NAME rt_interop_python_slaves_csp COMMAND ${interop} --scenario normal --mode CSP --ports 47430,47431 --lcm-port 7924)
   add_test(NAME rt_interop_python_slaves_csv COMMAND ${interop} --scenario normal --mode CSV --ports 47432,47433 --lcm-port 7925)
+  add_test(NAME rt_interop_python_slaves_no_heartbeat COMMAND ${interop} --scenario no_heartbeat --ports 47442,47443 --lcm-port 7930)
   # an error frame on bus B (error-passive, bus-off): quick stop from that cycle, the bus named
   add_test(NAME rt_interop_python_slaves_error_passive COMMAND ${interop} --scenario error_passive --ports 47438,47439 --lcm-port 7928)
   add_test(NAME rt_interop_python_slaves_bus_off COMMAND ${interop} --scenario bus_off --ports 47440,47441 --lcm-port 7929)
@@ -108,7 +109,8 @@ if(IRB140_BUILD_TESTS)
   add_test(NAME rt_interop_python_slaves_sdo_abort COMMAND ${interop} --scenario sdo_abort --ports 47436,47437 --lcm-port 7927)
   set_tests_properties(rt_interop_python_slaves_normal rt_interop_python_slaves_emcy rt_interop_python_slaves_heartbeat
     rt_interop_python_slaves_csp rt_interop_python_slaves_csv rt_interop_python_slaves_bad_identity
-    rt_interop_python_slaves_sdo_abort rt_interop_python_slaves_error_passive rt_interop_python_slaves_bus_off PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 300 PASS_REGULAR_EXPRESSION " 0 failed" FAIL_REGULAR_EXPRESSION "FAIL" LABELS system)
+    rt_interop_python_slaves_sdo_abort rt_interop_python_slaves_error_passive rt_interop_python_slaves_bus_off
+    rt_interop_python_slaves_no_heartbeat PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 300 PASS_REGULAR_EXPRESSION " 0 failed" FAIL_REGULAR_EXPRESSION "FAIL" LABELS system)
   if(NOT IRB140_SANITIZE)
     # the master's cycle (SYNC, PDOs, heartbeats, EMCY and the fault it causes) allocates nothing
     add_test(NAME rt_canopen_loop_allocation_free

@@ -207,5 +207,6 @@ int rt_co_master_boot(rt_co_master *m, char *why, size_t size)
     }
     for (int i = 0; i < m->node_count; ++i)
         if (send_nmt(m, m->node[i].bus, IRB140_CO_NMT_START, m->node[i].id, why, size)) return -1;
+    m->start_ns = m->lockstep ? 0 : rt_co_now_ns();
     return 0;
 }

@@ -54,6 +54,8 @@ typedef struct rt_co_master {
     irb140_co_hb_producer hb;
     irb140_co_hb_consumer hbc;
     irb140_co_hb_monitor monitors[IRB140_MAX_DOF];
+    int64_t start_ns;           /* NMT start (lockstep: simulated time 0) */
+    int silent_reported[IRB140_MAX_DOF]; /* a drive that never sent a heartbeat, reported once */
     int verbose;                /* boot: print each download */
 } rt_co_master;
 

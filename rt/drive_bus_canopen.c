@@ -253,16 +253,34 @@ static int64_t collect(rt_drive_bus *db, int64_t t0, int64_t deadline_ns)
     return last;
 }
 
+/* A monitor starts at a drive's first heartbeat: one still waiting the consumer time after
+   NMT start has never sent one, which is a loss as well (reported once). */
+static void check_silent(rt_drive_bus *db, rt_co_master *m, int64_t now)
+{
+    const int64_t limit = (int64_t)m->cfg.heartbeat_timeout_ms * 1000000;
+    for (int i = 0; i < m->node_count; ++i) {
+        if (m->monitors[i].status != IRB140_CO_HB_WAITING || m->silent_reported[i] || now - m->start_ns <= limit)
+            continue;
+        char text[160];
+        snprintf(text, sizeof text, "node %u: no heartbeat within %u ms of NMT start", m->node[i].id,
+                 m->cfg.heartbeat_timeout_ms);
+        set_fault(db, text);
+        m->silent_reported[i] = 1;
+    }
+}
+
 /* Heartbeat deadlines; then each joint's freshness as drive_bus.c counts it. */
 static int account(rt_drive_bus *db)
 {
     rt_co_master *m = db->canopen;
     irb140_co_hb_event ev;
-    while (irb140_co_hb_consumer_process(&m->hbc, cycle_now(m), &ev) == 1) {
+    const int64_t now = cycle_now(m);
+    while (irb140_co_hb_consumer_process(&m->hbc, now, &ev) == 1) {
         char text[160];
         irb140_co_hb_event_format(&ev, text, sizeof text);
         set_fault(db, text);
     }
+    check_silent(db, m, now);
     int fresh = 0;
     for (int i = 0; i < db->dof; ++i) {
         const rt_co_node *n = &m->node[i];

@@ -9,7 +9,8 @@ answers a SYNC with the TPDOs its own dictionary says are due (transmission type
 start), and each bus ends its answer with a TIME frame (lockstep). Heartbeats go every 0x1017
 ms of simulated time (SYNCs x 0x1006).
 
-Scenarios: normal (also --mode CSP / CSV), emcy, heartbeat, error_passive and bus_off (an
+Scenarios: normal (also --mode CSP / CSV), emcy, heartbeat, no_heartbeat (node 6 never sends
+one: quick stop at the first cycle past heartbeat_timeout_ms after NMT start), error_passive and bus_off (an
 error frame on bus B in its answer to SYNC 120: quick stop from that cycle on), and two boots that must fail
 (bad_identity: a product code 0x141; sdo_abort: 6060h read-only), each refused with node,
 object and expected value named, before any SYNC.
@@ -47,6 +48,7 @@ Q0 = [0.1, -0.2, 0.3, 0.05, 0.5, -0.1]  # rad: where the slaves' joints stand
 ENC_INC, ENC_REV, GEAR_MOTOR, GEAR_SHAFT, RATED_TORQUE = 4096, 1, 100, 1, 2000  # 0x608F, 0x6091, 0x6076 (mN·m)
 EMCY_SYNC, EMCY_NODE, EMCY_CODE = 150, 3, 0x2310
 HB_STOP_NODE = 5
+SILENT_NODE = 6  # scenario no_heartbeat: never sends a heartbeat
 BAD_ID_NODE, ABORT_NODE = 4, 2
 # error frames (linux/can/error.h classes): CRTL 0x004 with data[1] TX_PASSIVE 0x20, BUSOFF 0x040
 ERROR_BUS, ERROR_SYNC = "B", 120
@@ -175,6 +177,7 @@ class Slave:
         self.syncs = 0            # SYNCs seen in OPERATIONAL
         self.last_hb_sync = None  # the SYNC count of the last heartbeat
         self.hb_stopped = False
+        self.silent = scenario == "no_heartbeat" and node == SILENT_NODE
         self.rpdos = []           # (SYNC count, control word, target torque 6071h or torque offset 60B2h)
         self.targets = []         # (SYNC count, control word, 607Ah, 60FFh)
         self.torque_permille = 0
@@ -204,7 +207,8 @@ class Slave:
             self.nmt = 0x7F
         elif cs == 0x01:
             self.nmt = 0x05
-            self.heartbeat(0)
+            if not self.silent:
+                self.heartbeat(0)
         elif cs == 0x80:
             self.nmt = 0x7F
         elif cs == 0x02:
@@ -275,7 +279,7 @@ class Slave:
         hb_syncs = self.u(0x1017, 0) * 1000 // max(1, self.u(0x1006, 0))
         if scenario == "heartbeat" and self.id == HB_STOP_NODE and self.syncs > 100:
             self.hb_stopped = True
-        if hb_syncs and self.syncs % hb_syncs == 0 and not self.hb_stopped:
+        if hb_syncs and self.syncs % hb_syncs == 0 and not self.hb_stopped and not self.silent:
             self.heartbeat(self.syncs)
 
 
@@ -433,6 +437,9 @@ def check_run(cfg, segments, log, rate_hz, scenario, joints):
         fault_sync = EMCY_SYNC
     elif scenario in ERROR_FRAMES:
         fault_sync = ERROR_SYNC
+    elif scenario == "no_heartbeat":  # the first cycle more than the consumer time after NMT start
+        period_ms = 1000.0 / rate_hz
+        fault_sync = next(k for k in range(1, 100000) if k * period_ms > cfg["master"]["heartbeat_timeout_ms"])
     elif scenario == "heartbeat":
         last = slaves[HB_STOP_NODE].last_hb_sync
         timeout_ms = cfg["master"]["heartbeat_timeout_ms"]
@@ -465,8 +472,8 @@ def main():
     ap.add_argument("--ports", required=True, help="P1,P2: the two buses")
     ap.add_argument("--lcm-port", required=True)
     ap.add_argument("--types", required=True, help="lcm-gen Python types")
-    ap.add_argument("--scenario", choices=["normal", "emcy", "heartbeat", "error_passive", "bus_off", "bad_identity",
-                                           "sdo_abort"],
+    ap.add_argument("--scenario", choices=["normal", "emcy", "heartbeat", "no_heartbeat", "error_passive", "bus_off",
+                                           "bad_identity", "sdo_abort"],
                     default="normal")
     ap.add_argument("--mode", choices=["CST", "CSP", "CSV"], help="irb140-rt --mode (default: the bus file's)")
     ap.add_argument("--rate", type=float, default=500)
@@ -508,7 +515,8 @@ def main():
                   "loop thread allocator calls after start: 0\n" in run.stdout)
         if a.scenario != "normal":
             who = {"emcy": f"node {EMCY_NODE}: EMCY 0x{EMCY_CODE:04X}", "heartbeat": f"node {HB_STOP_NODE} heartbeat lost",
-                   "error_passive": f"bus {ERROR_BUS}: CAN error-passive (tx errors 128", "bus_off": f"bus {ERROR_BUS}: CAN bus-off"}[a.scenario]
+                   "error_passive": f"bus {ERROR_BUS}: CAN error-passive (tx errors 128", "bus_off": f"bus {ERROR_BUS}: CAN bus-off",
+                   "no_heartbeat": f"node {SILENT_NODE}: no heartbeat within"}[a.scenario]
             check(f"the fault names {who}", who in run.stdout + run.stderr)
         log = read_lcm_log(log_path, a.types) if os.path.exists(log_path) else {}
         check("the LCM log has the cycles", len(log) >= a.cycles // 2, f"{len(log)} cycles")

@@ -9,8 +9,12 @@ master:
   sdo_timeout_ms: 100         # per SDO transfer
   heartbeat_timeout_ms: 300   # a drive's heartbeat missing this long: quick stop, FAULT
 buses:                        # a SocketCAN interface or a user-space bus (docs/can-bus.md)
-  - {name: A, spec: "udp://239.255.40.1:47000", bitrate: 1000000, nodes: [1, 2, 3]}
-  - {name: B, spec: "udp://239.255.40.1:47001", bitrate: 1000000, nodes: [4, 5, 6]}
+  # Two drives per 1 Mbit/s bus: their TPDO1 + TPDO2 + RPDO1 every 1 kHz cycle take 325 bit
+  # times each with worst-case bit stuffing; with SYNC and the heartbeats the worst cycle of a
+  # bus is about 0.9 ms (irb140-rt prints it), three drives would not fit.
+  - {name: A, spec: "udp://239.255.40.1:47000", bitrate: 1000000, nodes: [1, 2]}
+  - {name: B, spec: "udp://239.255.40.1:47001", bitrate: 1000000, nodes: [3, 4]}
+  - {name: C, spec: "udp://239.255.40.1:47002", bitrate: 1000000, nodes: [5, 6]}
 sync:
   period_us: 1000             # 0x1006; the executive's --rate overrides it
   counter_overflow: 12        # 0x1019: SYNC counter 1..12 (0 = empty SYNC)
@@ -31,6 +35,6 @@ drives:                       # every node; joint i = node i
     CST: [{cob: 0x200, transmission: 255, map: ["6040:0:16", "6071:0:16"]}]
     CSP: [{cob: 0x200, transmission: 255, map: ["6040:0:16", "607A:0:32", "60B2:0:16"]}]
     CSV: [{cob: 0x200, transmission: 255, map: ["6040:0:16", "60FF:0:32", "60B2:0:16"]}]
-  tpdo:                       # cob: + node id; sync_start "position" = the node's place on its bus
-    - {cob: 0x180, transmission: 1, map: ["6041:0:16", "6064:0:32", "6077:0:16"]}
-    - {cob: 0x280, transmission: 4, sync_start: position, map: ["606C:0:32"]}
+  tpdo:                       # cob: + node id; every SYNC: the controller needs q and q̇ of this
+    - {cob: 0x180, transmission: 1, map: ["6041:0:16", "6064:0:32", "6077:0:16"]}  # instant
+    - {cob: 0x280, transmission: 1, map: ["606C:0:32"]}

@@ -93,7 +93,7 @@ if(IRB140_BUILD_TESTS)
   set_tests_properties(plant_eds PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 120)
 
   # python-canopen (RemoteNode / BaseNode402 with the EDS) as the CiA 301/402 master of the
-  # plant's drives on two user-space buses (ports 47310, 47311), lockstep.
+  # plant's drives on the bus file's user-space buses (ports 47310-47312), lockstep.
   add_test(NAME plant_canopen_interop
     COMMAND ${IRB140_VENV}/bin/python ${PROJECT_SOURCE_DIR}/tests/canopen/plant_canopen_interop.py
             --plant $<TARGET_FILE:irb140-plant> --eds ${models}/irb140-drive.eds

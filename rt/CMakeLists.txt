@@ -89,24 +89,24 @@ if(IRB140_BUILD_TESTS)
   # buses (tests/canopen/rt_interop.py: the dictionary, PDOs, heartbeats and CiA 402 state
   # machine of the slaves are the test's own): configuration in CiA 301 order, SYNC counter,
   # every RPDO against the executive's LCM log, quick stop at the exact cycle of an EMCY and
-  # of a heartbeat loss. Ports 47420-47443, LCM 7920-7930.
+  # of a heartbeat loss. Ports 47420-47452 (three per test: the bus file's buses), LCM 7920-7930.
   set(interop ${PROJECT_BINARY_DIR}/venv/bin/python ${PROJECT_SOURCE_DIR}/tests/canopen/rt_interop.py
       --rt $<TARGET_FILE:irb140-rt> --bus-file ${PROJECT_SOURCE_DIR}/models/irb140-bus.yaml
       --types ${PROJECT_BINARY_DIR}/lcm_types/python)
-  add_test(NAME rt_interop_python_slaves_normal COMMAND ${interop} --scenario normal --ports 47420,47421 --lcm-port 7920)
-  add_test(NAME rt_interop_python_slaves_emcy COMMAND ${interop} --scenario emcy --ports 47422,47423 --lcm-port 7921)
-  add_test(NAME rt_interop_python_slaves_heartbeat COMMAND ${interop} --scenario heartbeat --ports 47424,47425 --lcm-port 7922)
+  add_test(NAME rt_interop_python_slaves_normal COMMAND ${interop} --scenario normal --ports 47420 --lcm-port 7920)
+  add_test(NAME rt_interop_python_slaves_emcy COMMAND ${interop} --scenario emcy --ports 47423 --lcm-port 7921)
+  add_test(NAME rt_interop_python_slaves_heartbeat COMMAND ${interop} --scenario heartbeat --ports 47426 --lcm-port 7922)
   # the position and velocity modes: 607Ah / 60FFh from the logged reference, 60B2h = tau
-  add_test(NAME rt_interop_python_slaves_csp COMMAND ${interop} --scenario normal --mode CSP --ports 47430,47431 --lcm-port 7924)
-  add_test(NAME rt_interop_python_slaves_csv COMMAND ${interop} --scenario normal --mode CSV --ports 47432,47433 --lcm-port 7925)
-  add_test(NAME rt_interop_python_slaves_no_heartbeat COMMAND ${interop} --scenario no_heartbeat --ports 47442,47443 --lcm-port 7930)
+  add_test(NAME rt_interop_python_slaves_csp COMMAND ${interop} --scenario normal --mode CSP --ports 47429 --lcm-port 7924)
+  add_test(NAME rt_interop_python_slaves_csv COMMAND ${interop} --scenario normal --mode CSV --ports 47432 --lcm-port 7925)
+  add_test(NAME rt_interop_python_slaves_no_heartbeat COMMAND ${interop} --scenario no_heartbeat --ports 47435 --lcm-port 7930)
   # an error frame on bus B (error-passive, bus-off): quick stop from that cycle, the bus named
-  add_test(NAME rt_interop_python_slaves_error_passive COMMAND ${interop} --scenario error_passive --ports 47438,47439 --lcm-port 7928)
-  add_test(NAME rt_interop_python_slaves_bus_off COMMAND ${interop} --scenario bus_off --ports 47440,47441 --lcm-port 7929)
+  add_test(NAME rt_interop_python_slaves_error_passive COMMAND ${interop} --scenario error_passive --ports 47438 --lcm-port 7928)
+  add_test(NAME rt_interop_python_slaves_bus_off COMMAND ${interop} --scenario bus_off --ports 47441 --lcm-port 7929)
   # boot failures name node, object and what was expected: a wrong product code 1018h.2, an
   # SDO abort (6060h read-only in the slave's dictionary); no SYNC is ever sent
-  add_test(NAME rt_interop_python_slaves_bad_identity COMMAND ${interop} --scenario bad_identity --ports 47434,47435 --lcm-port 7926)
-  add_test(NAME rt_interop_python_slaves_sdo_abort COMMAND ${interop} --scenario sdo_abort --ports 47436,47437 --lcm-port 7927)
+  add_test(NAME rt_interop_python_slaves_bad_identity COMMAND ${interop} --scenario bad_identity --ports 47444 --lcm-port 7926)
+  add_test(NAME rt_interop_python_slaves_sdo_abort COMMAND ${interop} --scenario sdo_abort --ports 47447 --lcm-port 7927)
   set_tests_properties(rt_interop_python_slaves_normal rt_interop_python_slaves_emcy rt_interop_python_slaves_heartbeat
     rt_interop_python_slaves_csp rt_interop_python_slaves_csv rt_interop_python_slaves_bad_identity
     rt_interop_python_slaves_sdo_abort rt_interop_python_slaves_error_passive rt_interop_python_slaves_bus_off
@@ -116,16 +116,18 @@ if(IRB140_BUILD_TESTS)
     add_test(NAME rt_canopen_loop_allocation_free
       COMMAND ${PROJECT_BINARY_DIR}/venv/bin/python ${PROJECT_SOURCE_DIR}/tests/canopen/rt_interop.py
               --rt $<TARGET_FILE:irb140-rt-alloccheck> --alloc-check --bus-file ${PROJECT_SOURCE_DIR}/models/irb140-bus.yaml
-              --types ${PROJECT_BINARY_DIR}/lcm_types/python --scenario emcy --ports 47428,47429 --lcm-port 7923)
+              --types ${PROJECT_BINARY_DIR}/lcm_types/python --scenario emcy --ports 47450 --lcm-port 7923)
     set_tests_properties(rt_canopen_loop_allocation_free PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 300
       PASS_REGULAR_EXPRESSION " 0 failed" FAIL_REGULAR_EXPRESSION "FAIL" LABELS system)
   endif()
-  # --bus-file: a rate whose worst cycle does not fit a bus is refused with the numbers.
+  # --bus-file: in real time, a rate whose worst cycle does not fit a bus is refused with the
+  # numbers (the shipped network fits 1 kHz, at most about 1.1 kHz).
   add_test(NAME rt_canopen_refuses_rate_over_busload
     COMMAND irb140-rt --bus-file ${PROJECT_SOURCE_DIR}/models/irb140-bus.yaml
-            --bus udp://239.255.40.1:47426,udp://239.255.40.1:47427 --rate 1000 --duration 0.1 --priority 0 -q)
+            --bus udp://239.255.40.1:47453,udp://239.255.40.1:47454,udp://239.255.40.1:47455 --rate 1250
+            --duration 0.1 --priority 0 -q)
   set_tests_properties(rt_canopen_refuses_rate_over_busload PROPERTIES
-    PASS_REGULAR_EXPRESSION "error: bus A .*worst [0-9.]+ us of the 1000.0 us period .*does not fit; at most [0-9]+ Hz"
+    PASS_REGULAR_EXPRESSION "error: bus A .*worst [0-9.]+ us of the 800.0 us period .*does not fit; at most [0-9]+ Hz"
     FAIL_REGULAR_EXPRESSION "irb140-rt: boot|booted") # a rate accepted would go on to the boot
   # Root is needed for the real-time setup only: --user leaves it before the first cycle.
   add_test(NAME rt_drops_root

@@ -5,7 +5,8 @@
 #include "canopen_setup.h"
 #include "drive_bus_canopen.h"
 
-/* The frames of one bus per cycle (busload.h): SYNC, RPDOs, TPDOs, heartbeats, TIME. */
+/* The frames of one bus per cycle (busload.h): SYNC, RPDOs, TPDOs, heartbeats. Lockstep's
+   TIME is the simulation's, not the network's, and is left out. */
 static int bus_schedule(const rt_co_master *m, int b, irb140_busload_frame *f, int cap)
 {
     const irb140_bus_config *c = &m->cfg;
@@ -26,7 +27,6 @@ static int bus_schedule(const rt_co_master *m, int b, irb140_busload_frame *f, i
     if (n + 3 > cap) return n;
     f[n++] = (irb140_busload_frame){"master heartbeat", 1, 0, 0, 0, 1, c->master_heartbeat_ms * cycles_per_ms, 0};
     f[n++] = (irb140_busload_frame){"heartbeats", 1, 0, 0, 0, nodes, c->drives.heartbeat_ms * cycles_per_ms, 0};
-    if (m->lockstep) f[n++] = (irb140_busload_frame){"TIME", 6, 0, 0, 0, 1, 1, 0};
     return n;
 }
 
@@ -44,13 +44,16 @@ int rt_co_busload_report(const rt_co_master *m, FILE *out)
             return -1;
         }
         const int fits = s.worst_cycle * 1e6 <= period_us;
+        /* In lockstep the cycle ends at the plant's TIME, not at a deadline: a schedule that
+           would not fit in real time is said, not refused. */
+        const char *verdict = fits ? "" : m->lockstep ? ": the worst cycle would not fit in real time" : ": the worst cycle does not fit";
         fprintf(fits ? out : stderr,
                 "irb140-rt: %sbus %s (%s, %.0f kbit/s): cycle mean %.1f us, worst %.1f us of the %.1f us period "
                 "(%.0f%%)%s; at most %.0f Hz\n",
-                fits ? "" : "error: ", m->cfg.bus[b].name, m->cfg.bus[b].spec, m->cfg.bus[b].bitrate / 1e3,
-                s.mean_cycle * 1e6, s.worst_cycle * 1e6, period_us, s.utilisation * 100,
-                fits ? "" : ": the worst cycle does not fit", s.max_rate);
-        if (!fits) ok = -1;
+                fits ? "" : m->lockstep ? "warning: " : "error: ", m->cfg.bus[b].name, m->cfg.bus[b].spec,
+                m->cfg.bus[b].bitrate / 1e3, s.mean_cycle * 1e6, s.worst_cycle * 1e6, period_us, s.utilisation * 100,
+                verdict, s.max_rate);
+        if (!fits && !m->lockstep) ok = -1;
     }
     return ok;
 }

@@ -12,7 +12,8 @@
 
 /* Returns 0, or -1 after printing "irb140-rt: <why>". */
 int rt_co_setup(const rt_options *o, int dof, rt_co_master *m, rt_drive_bus *db);
-/* Per bus: the worst and mean cycle against the period; -1 (printed) when a worst cycle does not fit. */
+/* Per bus: the worst and mean cycle against the period (the network without lockstep's TIME);
+   -1 (printed) when a worst cycle does not fit in real time; in lockstep only a warning. */
 int rt_co_busload_report(const rt_co_master *m, FILE *out);
 
 #endif

@@ -16,10 +16,11 @@ static void test_shipped_file(void **state)
     int rc = irb140_bus_config_load(IRB140_MODELS_DIR "/irb140-bus.yaml", &c, &err);
     if (rc) fail_msg("%s:%d: %s: %s", err.file, err.line, err.key, err.message);
     assert_int_equal(c.master_node_id, 127);
-    assert_int_equal(c.bus_count, 2);
+    assert_int_equal(c.bus_count, 3);
     assert_string_equal(c.bus[0].spec, "udp://239.255.40.1:47000");
-    assert_int_equal(c.bus[1].node_count, 3);
-    assert_int_equal(c.bus[1].nodes[0], 4);
+    assert_string_equal(c.bus[2].spec, "udp://239.255.40.1:47002");
+    assert_int_equal(c.bus[1].node_count, 2);
+    assert_int_equal(c.bus[1].nodes[0], 3);
     assert_int_equal(c.bus[0].bitrate, 1000000);
     assert_int_equal(c.sync_period_us, 1000);
     assert_int_equal(c.sync_counter_overflow, 12);
@@ -35,11 +36,13 @@ static void test_shipped_file(void **state)
     assert_int_equal(csp->index[1], 0x607A);
     assert_int_equal(csp->bits[1], 32);
     assert_int_equal(c.drives.tpdo_count, 2);
-    assert_int_equal(c.drives.tpdo[1].transmission, 4);
-    assert_int_equal(c.drives.tpdo[1].sync_start_position, 1);
+    assert_int_equal(c.drives.tpdo[1].transmission, 1);
+    assert_int_equal(c.drives.tpdo[1].sync_start_position, 0);
     int pos = 0;
-    assert_int_equal(irb140_bus_config_bus_of(&c, 5, &pos), 1);
+    assert_int_equal(irb140_bus_config_bus_of(&c, 4, &pos), 1);
     assert_int_equal(pos, 2);
+    assert_int_equal(irb140_bus_config_bus_of(&c, 5, &pos), 2);
+    assert_int_equal(pos, 1);
     assert_int_equal(irb140_bus_config_bus_of(&c, 7, &pos), -1);
     assert_int_equal(irb140_bus_mode_cia402(IRB140_BUS_CSP), 8);
 }
@@ -62,19 +65,20 @@ static void test_set_specs(void **state)
     (void)state;
     irb140_bus_config c;
     assert_int_equal(irb140_bus_config_load(IRB140_MODELS_DIR "/irb140-bus.yaml", &c, NULL), 0);
-    irb140_bus_config two = c, one = c, three = c;
+    irb140_bus_config three = c, one = c, four = c;
     irb140_error err;
-    assert_int_equal(irb140_bus_config_set_specs(&two, "vcan0,vcan1", &err), 0);
-    assert_string_equal(two.bus[1].spec, "vcan1");
-    assert_int_equal(two.bus[1].nodes[2], 6);
+    assert_int_equal(irb140_bus_config_set_specs(&three, "vcan0,vcan1,vcan2", &err), 0);
+    assert_string_equal(three.bus[1].spec, "vcan1");
+    assert_string_equal(three.bus[2].spec, "vcan2");
+    assert_int_equal(three.bus[2].nodes[1], 6);
     assert_int_equal(irb140_bus_config_set_specs(&one, "udp://239.255.40.1:47404", &err), 0);
     assert_int_equal(one.bus_count, 1);
     assert_int_equal(one.bus[0].node_count, 6);
     assert_int_equal(one.bus[0].nodes[5], 6);
-    assert_int_equal(irb140_bus_config_set_specs(&three, "a,b,c", &err), IRB140_E_INVAL);
-    assert_non_null(strstr(err.message, "3 specs for 2 buses"));
-    assert_string_equal(three.bus[0].spec, c.bus[0].spec); /* nothing changed */
-    assert_int_equal(irb140_bus_config_set_specs(&three, "a,,", &err), IRB140_E_INVAL);
+    assert_int_equal(irb140_bus_config_set_specs(&four, "a,b,c,d", &err), IRB140_E_INVAL);
+    assert_non_null(strstr(err.message, "4 specs for 3 buses"));
+    assert_string_equal(four.bus[0].spec, c.bus[0].spec); /* nothing changed */
+    assert_int_equal(irb140_bus_config_set_specs(&four, "a,,", &err), IRB140_E_INVAL);
 }
 
 /* The shipped file with one line replaced (`from` must occur). */
@@ -102,18 +106,29 @@ static void expect_error(const char *from, const char *to, const char *key, cons
     assert_true(err.line > 0);
 }
 
+/* A TPDO every 4th SYNC staggered by the node's place on its bus (0x1800.6 = position). */
+static void test_staggered_tpdo(void **state)
+{
+    (void)state;
+    irb140_error err;
+    const char *from = "{cob: 0x280, transmission: 1, map:";
+    assert_int_equal(load_edited(from, "{cob: 0x280, transmission: 4, sync_start: position, map:", &err), 0);
+    assert_int_not_equal(load_edited(from, "{cob: 0x280, transmission: 4, sync_start: first, map:", &err), 0);
+    assert_non_null(strstr(err.key, "sync_start"));
+}
+
 static void test_broken_files(void **state)
 {
     (void)state;
-    expect_error("nodes: [4, 5, 6]", "nodes: [3, 5, 6]", "buses", "node 3 is listed twice");
-    expect_error("nodes: [4, 5, 6]", "nodes: [4, 6]", "buses", "node 5 is missing");
+    expect_error("nodes: [3, 4]", "nodes: [2, 4]", "buses", "node 2 is listed twice");
+    expect_error("nodes: [3, 4]", "nodes: [4]", "buses", "node 3 is missing");
     expect_error("counter_overflow: 12", "counter_overflow: 1", "sync.counter_overflow", "reserved");
     expect_error("counter_overflow: 12", "counter_overflow: 241", "sync.counter_overflow", "not an integer in [0, 240]");
     expect_error("\"6071:0:16\"", "\"6071:0:12\"", "drives.rpdo.CST[0].map[1]", "INDEX:SUB:BITS");
     expect_error("\"6041:0:16\", \"6064:0:32\", \"6077:0:16\"", "\"6041:0:16\", \"6064:0:32\", \"6077:0:32\"",
                  "drives.tpdo[0].map", "80 bits mapped");
     expect_error("mode: CST", "mode: PP", "drives.mode", "expected CST, CSP or CSV");
-    expect_error("transmission: 4", "transmission: 250", "drives.tpdo[1].transmission", "reserved");
+    expect_error("transmission: 1, map: [\"606C", "transmission: 250, map: [\"606C", "drives.tpdo[1].transmission", "reserved");
     expect_error("heartbeat_ms: 20", "heartbeat_ms: 20\n  heartbeat_period: 5", "master", "heartbeat_period");
     expect_error("cob: 0x280", "cob: 0x281", "drives.tpdo[1].cob", "not a COB-ID base");
 }
@@ -124,6 +139,7 @@ int main(void)
         cmocka_unit_test(test_shipped_file),
         cmocka_unit_test(test_builtin_is_the_file),
         cmocka_unit_test(test_set_specs),
+        cmocka_unit_test(test_staggered_tpdo),
         cmocka_unit_test(test_broken_files),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -2,7 +2,7 @@
 """python-canopen as the CiA 301/402 master of irb140-plant's six CiA 402 drives.
 
 The plant runs in lockstep with --bus-file models/irb140-bus.yaml on two user-space buses
-(python-can's udp_multicast format; nodes 1-3 on bus A, 4-6 on bus B, as the bus file says).
+(python-can's udp_multicast format; the nodes on the buses the bus file says).
 python-canopen (an independent CANopen implementation: RemoteNode / BaseNode402 over the
 drive's EDS models/irb140-drive.eds) is the master:
 
@@ -23,8 +23,8 @@ drive's EDS models/irb140-drive.eds) is the master:
     the truth's motor torque in per mille of 0x6076 within half an LSB + rounding, 0x6061 = 8
     in the remapped TPDO3; TPDO2 (0x606C) only every 4th SYNC from the SYNC whose counter is
     the node's position on its bus (bus file: sync_start position).
- 7. A forced fault: the master's heartbeat on bus B stops; nodes 4-6 send EMCY 0x8130
-    (heartbeat error, error register bit 4) and nodes 1-3 do not.
+ 7. A forced fault: the master's heartbeat on bus B stops; the nodes on bus B send EMCY
+    0x8130 (heartbeat error, error register bit 4) and the others do not.
 Exit status 0 when every check passed.
 """
 import argparse
@@ -107,11 +107,12 @@ class Lockstep:
 
 
 def start_plant(a, truth):
-    args = [a.plant, "--bus-file", a.bus_file, "--bus", f"udp://{GROUP}:{a.port},udp://{GROUP}:{a.port + 1}",
+    specs = ",".join(f"udp://{GROUP}:{a.port + k}" for k in range(a.buses))
+    args = [a.plant, "--bus-file", a.bus_file, "--bus", specs,
             "--lockstep", "--q0", "0,20,-30,0,40,0", "--truth", truth, "--model", a.model, "--drives", a.drives]
     p = subprocess.Popen(args, stderr=subprocess.PIPE, text=True)
     lines = []
-    while len([l for l in lines if "CANopen bus" in l]) < 2:
+    while len([l for l in lines if "CANopen bus" in l]) < a.buses:
         line = p.stderr.readline()
         if not line:
             raise RuntimeError("plant exited: " + "".join(lines))
@@ -180,13 +181,17 @@ def last_truth(path, dof=6):
     return r[1:1 + dof], r[1 + 2 * dof:1 + 3 * dof]  # q, tau_motor
 
 
-def check_tpdo2_phase(log, bus_of, positions):
-    """TPDO2 (0x280 + n): every 4th SYNC, first at the SYNC whose counter is the position."""
+def check_tpdo2_phase(log, bus, positions):
+    """TPDO2 (0x280 + n) at the SYNCs the bus file gives: every N-th (its transmission type),
+    from the SYNC whose counter is the node's position when sync_start is "position"."""
+    tpdo2 = bus["drives"]["tpdo"][1]
+    every = tpdo2["transmission"]
     for n in range(1, 7):
+        first = positions[n] if tpdo2.get("sync_start") == "position" else 1
         counters = [c for c, frames in log if frames.get(0x280 + n)]
-        tail = counters[-12:]
-        ok = len(tail) >= 10 and all((c - positions[n]) % 4 == 0 for c in tail)
-        check(f"node {n} TPDO2 at counters = position {positions[n]} mod 4", ok, str(tail))
+        want = [c for c, _ in log if (c - first) % every == 0]
+        check(f"node {n} TPDO2 at counters = {first} mod {every}", counters == want and len(counters) >= 12 // every,
+              f"{counters[-12:]} vs {want[-12:]}")
 
 
 def check_truth(nodes, truth):
@@ -217,21 +222,22 @@ def check_holding(nodes):
         check(f"node {node.id} holds the pose against gravity (< 1 mrad)", abs(err) < 1e-3, f"{err} rad")
 
 
-def check_emcy(nets, nodes, lockstep, hb_tasks):
+def check_emcy(nets, nodes, lockstep, hb_tasks, bus_of):
     emcys = {}
     for node in nodes:
         node.emcy.add_callback(lambda e, n=node.id: emcys.setdefault(n, e))
     hb_tasks[1].stop()  # bus B: the master's heartbeat stops
+    on_b = [n for n in range(1, 7) if bus_of[n] == 1]
     end = time.monotonic() + 3
-    while not all(n in emcys for n in (4, 5, 6)) and time.monotonic() < end:
+    while not all(n in emcys for n in on_b) and time.monotonic() < end:
         time.sleep(0.02)
-    for n in (4, 5, 6):
+    for n in on_b:
         e = emcys.get(n)
         check(f"node {n} EMCY 0x8130 after the master's heartbeat stopped", e is not None and e.code == 0x8130,
               str(e))
         if e:
             check(f"node {n} EMCY error register communication bit", e.register & 0x11 == 0x11, hex(e.register))
-    for n in (1, 2, 3):
+    for n in (n for n in range(1, 7) if n not in on_b):
         check(f"node {n} no EMCY (its master heartbeat continues)", n not in emcys, str(emcys.get(n)))
 
 
@@ -292,10 +298,11 @@ def main():
     with open(a.bus_file) as f:
         bus = yaml.safe_load(f)
     bus_of, positions = layout(bus)
+    a.buses = len(bus["buses"])
     eds_name = canopen.import_od(a.eds, 1)[0x1008].default
     truth = os.path.join(tempfile.mkdtemp(), "truth.txt")
     nets = []
-    for k in range(2):
+    for k in range(a.buses):
         net = canopen.Network()
         net.connect(interface="udp_multicast", channel=GROUP, port=a.port + k, hop_limit=0)
         nets.append(net)
@@ -309,9 +316,9 @@ def main():
         lock = Lockstep(nets)
         enable_and_hold(nodes, lock, 1500)
         check_holding(nodes)
-        check_tpdo2_phase(lock.sync_log[-48:], bus_of, positions)
+        check_tpdo2_phase(lock.sync_log[-48:], bus, positions)
         lock.start()
-        check_emcy(nets, nodes, lock, hb_tasks)
+        check_emcy(nets, nodes, lock, hb_tasks, bus_of)
         lock.halt()
         plant.terminate()
         plant.wait(10)  # the truth file is complete once the plant has closed it

@@ -388,13 +388,15 @@ def check_targets(mode, s, log):
 
 def check_feedback(cfg, s, joints):
     """The executive's logged joint state against what the slave sent: q from 6064h, τ from
-    6077h (per SYNC, TPDO1), q̇ from 606Ch of the last TPDO2, which must come at the SYNCs
-    p, p + 4, ... (transmission type 4, sync start = the position p on the bus)."""
+    6077h (per SYNC, TPDO1), q̇ from 606Ch of the last TPDO2, which must come at the SYNCs its
+    transmission type and sync start give (every N-th from the position p on the bus, or 1)."""
     rad_per_inc = 2 * math.pi * ENC_REV / ENC_INC / (GEAR_MOTOR / GEAR_SHAFT)
     nm_per_permille = RATED_TORQUE * 1e-6 * GEAR_MOTOR / GEAR_SHAFT
     tpdo2 = sorted(k for k, t in s.sent.items() if 2 in t)
-    check(f"node {s.id}: TPDO2 at SYNC {s.position}, {s.position + 4}, ...",
-          tpdo2 and tpdo2 == list(range(s.position, tpdo2[-1] + 1, 4)), f"{tpdo2[:6]}")
+    every = cfg["drives"]["tpdo"][1]["transmission"]
+    first = s.position if cfg["drives"]["tpdo"][1].get("sync_start") == "position" else 1
+    check(f"node {s.id}: TPDO2 at SYNC {first}, {first + every}, ...",
+          tpdo2 and tpdo2 == list(range(first, tpdo2[-1] + 1, every)), f"{tpdo2[:6]}")
     close = lambda a, b: abs(a - b) <= 1e-12 * max(1.0, abs(b))
     wrong, velocity = [], 0
     for k in sorted(s.sent):
@@ -469,7 +471,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--rt", required=True)
     ap.add_argument("--bus-file", required=True)
-    ap.add_argument("--ports", required=True, help="P1,P2: the two buses")
+    ap.add_argument("--ports", required=True, help="P: the bus file's buses on ports P, P + 1, ...")
     ap.add_argument("--lcm-port", required=True)
     ap.add_argument("--types", required=True, help="lcm-gen Python types")
     ap.add_argument("--scenario", choices=["normal", "emcy", "heartbeat", "no_heartbeat", "error_passive", "bus_off",
@@ -484,7 +486,7 @@ def main():
                     help="--rt is irb140-rt-alloccheck: its loop thread must make no allocator call")
     a = ap.parse_args()
     cfg = yaml.safe_load(open(a.bus_file))
-    ports = [int(p) for p in a.ports.split(",")]
+    ports = [int(a.ports) + k for k in range(len(cfg["buses"]))]
     segments = [Segment(port, bus["nodes"], a.scenario, bus["name"]) for port, bus in zip(ports, cfg["buses"])]
     with tempfile.TemporaryDirectory() as tmp:
         log_path = os.path.join(tmp, "run.lcm")

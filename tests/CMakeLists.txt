@@ -78,3 +78,14 @@ add_test(NAME canopen_python
   COMMAND ${PROJECT_BINARY_DIR}/venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/canopen/test_python_canopen.py
           --dump $<TARGET_FILE:irb140-canopen-dump>)
 set_tests_properties(canopen_python PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 120 LABELS system)
+
+# The online jerk-limited moves (lib/src/trajectory/online_move.c) against ruckig (PyPI, pinned
+# in scripts/requirements.txt): durations within 1 % on random start/target states (moving
+# starts included), every sample within the limits by finite differences, the target reached.
+add_executable(irb140-online-dump ${CMAKE_CURRENT_SOURCE_DIR}/online/online_move_dump.c)
+target_link_libraries(irb140-online-dump PRIVATE irb140 m)
+add_test(NAME online_move_ruckig
+  COMMAND ${PROJECT_BINARY_DIR}/venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/online/test_online_ruckig.py
+          --dump $<TARGET_FILE:irb140-online-dump> --workdir ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(online_move_ruckig PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 300
+                     LABELS "unit;python")

@@ -21,7 +21,9 @@ static const char usage_text[] =
     "Usage: irb140-cmd [options] COMMAND [ARGS]\n"
     "\n"
     "Commands: activate, deactivate, start, move-to-start, quick-stop, reset, shutdown,\n"
-    "          switch ctc|pid|pdg, omega W (CTC gains, all joints), status (print the executive's status)\n"
+    "          switch ctc|pid|pdg, omega W (CTC gains, all joints), status (print the executive's status),\n"
+    "          move-joints D1,..,D6 (online jerk-limited move to these joint angles, degrees;\n"
+    "          retargets a running one), stop (a program or move decelerates to rest)\n"
     "\n"
     "  -u, --lcm URL        LCM URL (default udpm://239.255.76.67:7667?ttl=0)\n"
     "  -t, --timeout S      seconds to wait for the reply (default 2)\n"
@@ -125,7 +127,7 @@ static int parse_command(const char *what, const char *arg, irb140_msg_command_t
         {"activate", IRB140_MSG_COMMAND_T_ACTIVATE}, {"deactivate", IRB140_MSG_COMMAND_T_DEACTIVATE},
         {"start", IRB140_MSG_COMMAND_T_START}, {"move-to-start", IRB140_MSG_COMMAND_T_MOVE_TO_START},
         {"quick-stop", IRB140_MSG_COMMAND_T_QUICK_STOP}, {"reset", IRB140_MSG_COMMAND_T_RESET},
-        {"shutdown", IRB140_MSG_COMMAND_T_SHUTDOWN}};
+        {"shutdown", IRB140_MSG_COMMAND_T_SHUTDOWN}, {"stop", IRB140_MSG_COMMAND_T_STOP}};
     for (size_t k = 0; k < sizeof simple / sizeof simple[0]; ++k)
         if (!strcmp(what, simple[k].name)) cmd->kind = (int8_t)simple[k].kind;
     if (!strcmp(what, "status")) {
@@ -143,6 +145,19 @@ static int parse_command(const char *what, const char *arg, irb140_msg_command_t
         /* strtod accepts nan and inf: the executive, not this tool, is what must refuse them */
         double w = strtod(arg, NULL);
         for (int i = 0; i < 6; ++i) cmd->omega[i] = w;
+    } else if (!strcmp(what, "move-joints") && arg) {
+        cmd->kind = IRB140_MSG_COMMAND_T_MOVE_JOINTS;
+        /* like omega, only the count is checked here: the executive refuses NaN or out-of-range */
+        const char *at = arg;
+        for (int i = 0; i < 6; ++i) {
+            char *end;
+            cmd->q[i] = strtod(at, &end) * M_PI / 180.0;
+            if (end == at || (i < 5 && *end != ',') || (i == 5 && *end)) {
+                fprintf(stderr, "irb140-cmd: move-joints: '%s' is not six comma-separated angles in degrees\n", arg);
+                return 2;
+            }
+            at = end + 1;
+        }
     } else if (!cmd->kind) {
         fprintf(stderr, "irb140-cmd: unknown command '%s' (try --help)\n", what);
         return 2;

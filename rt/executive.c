@@ -16,6 +16,8 @@ void rt_exec_params_default(rt_exec_params *p)
     p->start_tolerance = 0.05;
     p->velocity_fault_scale = 1.2;
     p->move_to_start_speed = 0.2;
+    p->move_accel = 0.25;
+    p->move_jerk = 10.0;
     p->telemetry_every = 1;
 }
 
@@ -33,23 +35,6 @@ static int account_reset(rt_executive *ex)
     memset(ex->move_stalls, 0, sizeof ex->move_stalls);
     return irb140_account_init(&ex->account, ex->model->dof, &ex->run_stats, ex->move_stats,
                                moves < RT_EXEC_MAX_MOVES ? moves : RT_EXEC_MAX_MOVES);
-}
-
-/* The MoveJ to the program's start, a program of one move; MOVE_TO_START sets its start and
-   duration. Double-S time scaling (continuous acceleration, zero at both ends). */
-static void move_to_start_program(rt_executive *ex)
-{
-    irb140_program *p = &ex->mts_program;
-    memset(p, 0, sizeof *p);
-    snprintf(p->name, sizeof p->name, "move to the start");
-    p->start.kind = IRB140_TARGET_JOINTS;
-    p->count = 1;
-    irb140_move *mv = &p->move[0];
-    irb140_move_init(mv, IRB140_MOVE_J);
-    snprintf(mv->name, sizeof mv->name, "move to the start");
-    mv->to.kind = IRB140_TARGET_JOINTS;
-    memcpy(mv->to.q, ex->traj->seg[0].q0, sizeof mv->to.q);
-    mv->profile = IRB140_PROFILE_JERK;
 }
 
 int rt_exec_init(rt_executive *ex, const irb140_model *model, const irb140_trajectory *traj,
@@ -73,7 +58,6 @@ int rt_exec_init(rt_executive *ex, const irb140_model *model, const irb140_traje
     irb140_trajectory_cursor_reset(&ex->cursor);
     rt_lifecycle_init(&ex->lc);
     rt_lifecycle_apply(&ex->lc, RT_LC_EV_CONFIGURED, NULL, NULL);
-    move_to_start_program(ex);
     return account_reset(ex);
 }
 
@@ -95,7 +79,7 @@ static void reply(rt_executive *ex, const rt_exec_command *cmd, int accepted, co
 static void enter_fault(rt_executive *ex, const char *reason)
 {
     rt_lifecycle_apply(&ex->lc, RT_LC_EV_FAULT, reason, NULL);
-    ex->move_to_start = 0;
+    ex->online = ex->move_to_start = 0;
 }
 
 /* The state the controller sees this cycle. A drive whose feedback is missing this cycle has its last
@@ -138,8 +122,9 @@ static void do_start(rt_executive *ex, const rt_exec_command *cmd)
         reply(ex, cmd, 0, why);
         return;
     }
-    if (ex->enabling || ex->move_to_start) {
-        reply(ex, cmd, 0, ex->enabling ? "drives are still being enabled" : "a move to the start is running");
+    if (ex->enabling || ex->online) {
+        reply(ex, cmd, 0, ex->enabling ? "drives are still being enabled"
+                          : ex->move_to_start ? "a move to the start is running" : "a joint move is running");
         return;
     }
     const double *q0 = ex->traj->seg[0].q0;
@@ -167,50 +152,97 @@ static void do_start(rt_executive *ex, const rt_exec_command *cmd)
     reply(ex, cmd, 1, NULL);
 }
 
-/*
- * Build the MoveJ from the hold to the program's start, limit-checked like any program. Its
- * duration gives the slowest joint a peak speed of move_to_start_speed·qd_max, at least 0.5 s.
- * The check steps T/64: a joint move's extremes (ends, peak speed at T/2, peak acceleration
- * at T/4 and 3T/4 of this profile) fall on its samples, and the build stays short enough
- * (tens of µs) for the real-time thread that applies the command.
- */
-static int build_move_to_start(rt_executive *ex, char *why, size_t size)
+/* The reference state this cycle would command: the running online move's, the program's
+   (at t_prog), or the hold. A new online move starts from it, so it continues smoothly. */
+static int reference_now(rt_executive *ex, double *q, double *qd, double *qdd)
 {
-    irb140_program *p = &ex->mts_program;
-    irb140_move *mv = &p->move[0];
-    memcpy(p->start.q, ex->hold.q, sizeof p->start.q);
-    const double f = irb140_time_scaling_peak_factor(mv->profile, mv->accel_fraction, mv->jerk_fraction);
-    double T = 0.5;
-    for (int i = 0; i < ex->model->dof; ++i)
-        T = fmax(T, f * fabs(mv->to.q[i] - p->start.q[i]) / (ex->p.move_to_start_speed * ex->model->link[i].qd_max));
-    mv->duration = T;
-    irb140_trajectory_options opt;
-    memset(&opt, 0, sizeof opt);
-    opt.check_dt = T / 64.0;
-    irb140_error err;
-    memset(&err, 0, sizeof err);
-    const int rc = irb140_trajectory_build(ex->model, p, &opt, &ex->mts_traj, NULL, &err);
-    if (rc)
-        snprintf(why, size, "the move to the start fails its check: %.118s",
-                 err.message[0] ? err.message : irb140_strerror(rc));
-    return rc;
+    const int n = ex->model->dof;
+    if (ex->online) {
+        irb140_online_move_eval(&ex->om, (double)ex->om_cycles * ex->dt, q, qd, qdd);
+    } else if (ex->lc.running) {
+        const int rc = irb140_trajectory_sample(ex->traj, ex->model, &ex->data, ex->t_prog, &ex->cursor, &ex->sample);
+        if (rc) return rc;
+        memcpy(q, ex->sample.q, (size_t)n * sizeof *q);
+        memcpy(qd, ex->sample.qd, (size_t)n * sizeof *qd);
+        memcpy(qdd, ex->sample.qdd, (size_t)n * sizeof *qdd);
+    } else {
+        memcpy(q, ex->hold.q, (size_t)n * sizeof *q);
+        memcpy(qd, ex->hold.qd, (size_t)n * sizeof *qd);
+        memcpy(qdd, ex->hold.qdd, (size_t)n * sizeof *qdd);
+    }
+    return 0;
 }
 
-static void do_move_to_start(rt_executive *ex, const rt_exec_command *cmd)
+/*
+ * Plan the online move from the reference state to target (NULL: a stop to rest). Limits:
+ * move_to_start_speed·qd_max, move_accel·qdd_max, move_jerk·a_max, widened to take in a
+ * start state beyond them (a program at full speed must still be able to stop): the move
+ * then never exceeds the larger of the limit and the start.
+ */
+static int plan_online(rt_executive *ex, const double *target, char *why, size_t size)
+{
+    const int n = ex->model->dof;
+    double q[IRB140_MAX_DOF], qd[IRB140_MAX_DOF], qdd[IRB140_MAX_DOF];
+    irb140_online_limits lim[IRB140_MAX_DOF];
+    int rc = reference_now(ex, q, qd, qdd);
+    for (int i = 0; i < n && rc == 0; ++i) {
+        const irb140_link *l = &ex->model->link[i];
+        lim[i].a_max = fmax(ex->p.move_accel * l->qdd_max, fabs(qdd[i]) * (1.0 + 1e-9));
+        lim[i].j_max = ex->p.move_jerk * lim[i].a_max;
+        const double vr = fabs(qd[i] + qdd[i] * fabs(qdd[i]) / (2.0 * lim[i].j_max));
+        lim[i].v_max = fmax(ex->p.move_to_start_speed * l->qd_max, fmax(fabs(qd[i]), vr) * (1.0 + 1e-9));
+    }
+    irb140_error err;
+    memset(&err, 0, sizeof err);
+    if (rc == 0)
+        rc = target ? irb140_online_move_plan(&ex->om, n, q, qd, qdd, target, lim, &err)
+                    : irb140_online_move_stop(&ex->om, n, q, qd, qdd, lim, &err);
+    if (rc) {
+        snprintf(why, size, "joint move refused: %.16s: %.110s", err.key,
+                 err.message[0] ? err.message : irb140_strerror(rc));
+        return rc;
+    }
+    ex->online = 1;
+    ex->om_cycles = 0;
+    return 0;
+}
+
+/* MOVE_TO_START and MOVE_JOINTS: an online move to the start or to cmd->q, from the current
+   reference state (a running online move is retargeted). */
+static void do_move(rt_executive *ex, const rt_exec_command *cmd)
 {
     if (ex->lc.state != RT_LC_ACTIVE || ex->lc.running || ex->enabling) {
         reply(ex, cmd, 0, ex->lc.running ? "a program is running" : "not active with the drives enabled");
         return;
     }
+    const int to_start = cmd->kind == RT_EXEC_CMD_MOVE_TO_START;
     char why[160];
-    if (build_move_to_start(ex, why, sizeof why) != 0) {
+    if (plan_online(ex, to_start ? ex->traj->seg[0].q0 : cmd->q, why, sizeof why) != 0) {
         reply(ex, cmd, 0, why);
         return;
     }
-    irb140_trajectory_cursor_reset(&ex->mts_cursor);
-    ex->mts_cycles = 0;
-    ex->move_to_start = 1;
-    ex->moves_to_start++;
+    ex->move_to_start = to_start;
+    if (to_start) {
+        ex->moves_to_start++;
+        ex->mts_duration = ex->om.T;
+    }
+    reply(ex, cmd, 1, NULL);
+}
+
+/* STOP: a running program or online move decelerates, jerk-limited, to rest; a hold stays. */
+static void do_stop(rt_executive *ex, const rt_exec_command *cmd)
+{
+    if (ex->lc.state != RT_LC_ACTIVE || ex->enabling) {
+        reply(ex, cmd, 0, "not active with the drives enabled");
+        return;
+    }
+    char why[160];
+    if ((ex->online || ex->lc.running) && plan_online(ex, NULL, why, sizeof why) != 0) {
+        reply(ex, cmd, 0, why);
+        return;
+    }
+    if (ex->lc.running) rt_lifecycle_apply(&ex->lc, RT_LC_EV_PROGRAM_DONE, NULL, NULL);
+    ex->move_to_start = 0;
     reply(ex, cmd, 1, NULL);
 }
 
@@ -234,14 +266,18 @@ void rt_exec_apply_command(rt_executive *ex, const rt_exec_command *cmd)
     case RT_EXEC_CMD_DEACTIVATE:
         if (rt_lifecycle_apply(&ex->lc, RT_LC_EV_DEACTIVATE, NULL, &why) != 0) break;
         ex->enabling = 0;
-        ex->move_to_start = 0;
+        ex->online = ex->move_to_start = 0;
         reply(ex, cmd, 1, NULL);
         return;
     case RT_EXEC_CMD_START:
         do_start(ex, cmd);
         return;
     case RT_EXEC_CMD_MOVE_TO_START:
-        do_move_to_start(ex, cmd);
+    case RT_EXEC_CMD_MOVE_JOINTS:
+        do_move(ex, cmd);
+        return;
+    case RT_EXEC_CMD_STOP:
+        do_stop(ex, cmd);
         return;
     case RT_EXEC_CMD_SWITCH_CONTROLLER:
     case RT_EXEC_CMD_SET_GAINS: {
@@ -259,7 +295,7 @@ void rt_exec_apply_command(rt_executive *ex, const rt_exec_command *cmd)
     }
     case RT_EXEC_CMD_QUICK_STOP:
         if (rt_lifecycle_apply(&ex->lc, RT_LC_EV_QUICK_STOP, "quick stop commanded", &why) != 0) break;
-        ex->move_to_start = 0;
+        ex->online = ex->move_to_start = 0;
         reply(ex, cmd, 1, NULL);
         return;
     case RT_EXEC_CMD_RESET:
@@ -280,14 +316,14 @@ void rt_exec_skip_cycles(rt_executive *ex, int64_t cycles)
         ex->prog_cycles += cycles;
         ex->t_prog = (double)ex->prog_cycles * ex->dt;
     }
-    if (ex->move_to_start) ex->mts_cycles += cycles;
+    if (ex->online) ex->om_cycles += cycles;
 }
 
 void rt_exec_request_disable(rt_executive *ex)
 {
     if (ex->lc.state == RT_LC_ACTIVE) rt_lifecycle_apply(&ex->lc, RT_LC_EV_DEACTIVATE, NULL, NULL);
     ex->enabling = 0;
-    ex->move_to_start = 0;
+    ex->online = ex->move_to_start = 0;
 }
 
 /* The documented safety checks; returns 0 or writes a reason and returns 1. */
@@ -330,22 +366,17 @@ static int safety_violation(rt_executive *ex, char *why, size_t size)
     return 0;
 }
 
-/* The MoveJ to the start at mts_cycles·dt; at its end the start is held. */
-static int move_to_start_reference(rt_executive *ex)
+/* The online move at om_cycles·dt; at its end its target is held. */
+static void online_reference(rt_executive *ex)
 {
-    const double t = (double)ex->mts_cycles * ex->dt;
-    int rc = irb140_trajectory_sample(&ex->mts_traj, ex->model, &ex->data, t, &ex->mts_cursor, &ex->mts_sample);
-    if (rc) return rc;
-    memcpy(ex->ref.q, ex->mts_sample.q, sizeof ex->ref.q);
-    memcpy(ex->ref.qd, ex->mts_sample.qd, sizeof ex->ref.qd);
-    memcpy(ex->ref.qdd, ex->mts_sample.qdd, sizeof ex->ref.qdd);
-    ex->mts_cycles++;
-    if ((double)ex->mts_cycles * ex->dt > ex->mts_traj.duration + 0.5 * ex->dt) {
-        ex->move_to_start = 0;
+    const double t = (double)ex->om_cycles * ex->dt;
+    irb140_online_move_eval(&ex->om, t, ex->ref.q, ex->ref.qd, ex->ref.qdd);
+    ex->om_cycles++;
+    if ((double)ex->om_cycles * ex->dt > ex->om.T + 0.5 * ex->dt) {
+        ex->online = ex->move_to_start = 0;
         memset(&ex->hold, 0, sizeof ex->hold);
-        memcpy(ex->hold.q, ex->traj->seg[0].q0, sizeof ex->hold.q);
+        memcpy(ex->hold.q, ex->om.pf, (size_t)ex->model->dof * sizeof ex->hold.q[0]);
     }
-    return 0;
 }
 
 /* The reference of this cycle while ACTIVE; fills the Cartesian part of the record. */
@@ -362,8 +393,8 @@ static int update_reference(rt_executive *ex)
         memcpy(r->pose_des, ex->sample.pose, sizeof r->pose_des);
         r->move = ex->traj->seg[ex->sample.segment].move;
         r->t = ex->t_prog;
-    } else if (ex->move_to_start) {
-        return move_to_start_reference(ex);
+    } else if (ex->online) {
+        online_reference(ex);
     } else {
         ex->ref = ex->hold;
     }

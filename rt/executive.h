@@ -34,7 +34,9 @@ typedef struct rt_exec_params {
     int enable_timeout_cycles;  /* drives must reach OPERATION ENABLED within this        */
     double start_tolerance;     /* rad: START refused farther than this from the start    */
     double velocity_fault_scale;/* FAULT when |q̇| > scale·qd_max                         */
-    double move_to_start_speed; /* fraction of qd_max of the MoveJ to the start           */
+    double move_to_start_speed; /* online moves (to the start, MOVE_JOINTS, STOP): v_max = this·qd_max */
+    double move_accel;          /*   a_max = this·qdd_max                                 */
+    double move_jerk;           /*   j_max = this·a_max (1/s)                             */
     int telemetry_every;        /* publish state channels every n-th cycle (1: all)       */
 } rt_exec_params;
 
@@ -65,7 +67,9 @@ enum rt_exec_command_kind {
     RT_EXEC_CMD_QUICK_STOP = 6,
     RT_EXEC_CMD_RESET = 7,
     RT_EXEC_CMD_SHUTDOWN = 8,
-    RT_EXEC_CMD_MOVE_TO_START = 9
+    RT_EXEC_CMD_MOVE_TO_START = 9,
+    RT_EXEC_CMD_MOVE_JOINTS = 10,
+    RT_EXEC_CMD_STOP = 11
 };
 
 /* A command for the real-time thread, already validated field by field. */
@@ -74,6 +78,7 @@ typedef struct rt_exec_command {
     int kind;                   /* irb140_msg_command_t kinds */
     int controller;             /* SWITCH_CONTROLLER / SET_GAINS */
     irb140_controller_config cfg; /* SET_GAINS: the complete new configuration */
+    double q[IRB140_MAX_DOF];   /* MOVE_JOINTS: joint target, rad (within the joint ranges) */
 } rt_exec_command;
 
 typedef struct rt_exec_reply {
@@ -132,15 +137,15 @@ typedef struct rt_executive {
     irb140_reference hold;             /* held when ACTIVE and not running */
     int enabling;                      /* cycles since ACTIVATE while drives are not all enabled */
 
-    /* the MoveJ to the program's start: built by the trajectory builder at MOVE_TO_START into
-       this storage (prepared by rt_exec_init), sampled like the program */
-    int move_to_start;                 /* it is running */
-    int moves_to_start;                /* how many were built and started */
-    int64_t mts_cycles;                /* cycles since MOVE_TO_START (skipped ones included) */
-    irb140_program mts_program;
-    irb140_trajectory mts_traj;
-    irb140_trajectory_cursor mts_cursor;
-    irb140_trajectory_point mts_sample;
+    /* online jerk-limited moves (irb140_online_move, time-optimal, planned in the cycle that
+       takes the command): to the program's start, to a MOVE_JOINTS target, or a STOP to rest.
+       A new command retargets from the state this cycle would have commanded. */
+    int online;                        /* an online move is running */
+    int move_to_start;                 /* it goes to the program's start */
+    int moves_to_start;                /* how many were started */
+    int64_t om_cycles;                 /* cycles since it was planned (skipped ones included) */
+    irb140_online_move om;
+    double mts_duration;               /* s, the last move to the start */
 
     /* outputs */
     double tau[IRB140_MAX_DOF];

@@ -93,7 +93,7 @@ static int finite_in(const double *x, int n, double lo, double hi, int strict_lo
 /* What every command must satisfy; the gains of SET_GAINS are checked below. */
 static int validate_kind(const irb140_msg_command_t *msg, char *reason, size_t size)
 {
-    if (msg->kind < RT_EXEC_CMD_ACTIVATE || msg->kind > RT_EXEC_CMD_MOVE_TO_START) {
+    if (msg->kind < RT_EXEC_CMD_ACTIVATE || msg->kind > RT_EXEC_CMD_STOP) {
         snprintf(reason, size, "unknown command kind %d", msg->kind);
         return -1;
     }
@@ -168,6 +168,22 @@ static int pid_gains(const irb140_msg_command_t *msg, int n, irb140_controller_c
     return 0;
 }
 
+/* MOVE_JOINTS: every target finite and inside its joint's range. */
+static int joint_target(const irb140_msg_command_t *msg, const irb140_model *model, double *q, char *reason,
+                        size_t size)
+{
+    for (int i = 0; i < model->dof; ++i) {
+        const irb140_link *l = &model->link[i];
+        if (!isfinite(msg->q[i]) || msg->q[i] < l->q_min || msg->q[i] > l->q_max) {
+            snprintf(reason, size, "q[%d] = %g rad is outside joint %d's range [%g, %g] rad", i, msg->q[i], i + 1,
+                     l->q_min, l->q_max);
+            return -1;
+        }
+        q[i] = msg->q[i];
+    }
+    return 0;
+}
+
 int rt_bridge_validate_command(const irb140_msg_command_t *msg, const irb140_model *model,
                             const irb140_controller_config current[4], rt_exec_command *out, char *reason,
                             int reason_size)
@@ -178,6 +194,7 @@ int rt_bridge_validate_command(const irb140_msg_command_t *msg, const irb140_mod
     out->controller = msg->controller;
     const size_t size = (size_t)reason_size;
     if (validate_kind(msg, reason, size)) return -1;
+    if (msg->kind == RT_EXEC_CMD_MOVE_JOINTS) return joint_target(msg, model, out->q, reason, size);
     if (msg->kind != RT_EXEC_CMD_SET_GAINS) return 0;
     irb140_controller_config cfg = current[msg->controller];
     const int rc = msg->controller == IRB140_CTRL_CTC ? ctc_gains(msg, model->dof, &cfg, reason, size)
@@ -192,11 +209,11 @@ int rt_bridge_validate_command(const irb140_msg_command_t *msg, const irb140_mod
  * allocates the `program` string's length before checking it against the buffer (a
  * negative length copies through NULL, a huge one is allocated and leaked). command_t's
  * layout: 8-byte hash, utime, seq, kind, then the string (int32 length with its NUL,
- * bytes), then controller and five 6-double arrays.
+ * bytes), then controller and six 6-double arrays.
  */
 static int command_bytes_sane(const unsigned char *d, unsigned n)
 {
-    enum { HEAD = 8 + 8 + 4 + 1, TAIL = 1 + 5 * 6 * 8 };
+    enum { HEAD = 8 + 8 + 4 + 1, TAIL = 1 + 6 * 6 * 8 };
     if (n < HEAD + 4 + 1 + TAIL || n > 4096) return 0;
     const int32_t len = (int32_t)((uint32_t)d[HEAD] << 24 | (uint32_t)d[HEAD + 1] << 16 |
                                   (uint32_t)d[HEAD + 2] << 8 | (uint32_t)d[HEAD + 3]);

@@ -80,7 +80,7 @@ static void auto_commands(rt_loop *loop)
         return;
     }
     if (loop->auto_start && !loop->auto_activate && ex->lc.state == RT_LC_ACTIVE && !ex->enabling &&
-        !ex->move_to_start && !ex->lc.running) {
+        !ex->online && !ex->lc.running) {
         double far = 0.0;
         for (int i = 0; i < ex->model->dof; ++i)
             far = fmax(far, fabs(ex->bus->joint[i].q - ex->traj->seg[0].q0[i]));

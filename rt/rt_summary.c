@@ -57,8 +57,8 @@ void rt_summary_print_moves(FILE *out, const rt_executive *ex)
                 all.pos_rms * 1e6, "", "", all.energy);
     fprintf(out, "max TCP position error over the program: %.3f um\n", all.pos_max * 1e6);
     if (ex->moves_to_start)
-        fprintf(out, "moves to the start: %d (the last %.3f s, a MoveJ built and checked by the trajectory builder)\n",
-                ex->moves_to_start, ex->mts_traj.duration);
+        fprintf(out, "moves to the start: %d (the last %.3f s, an online time-optimal jerk-limited move)\n",
+                ex->moves_to_start, ex->mts_duration);
     stalled_moves(out, ex);
 }
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Commands over LCM against a live plant + executive: activate, start, a bumpless switch of
-# controller mid-run, quick stop, reset, and the rejections (illegal in the state, bad values,
+# controller mid-run, a stop of the program, joint moves retargeted mid-way, quick stop, reset, and the rejections (illegal in the state, bad values,
 # malformed bytes), each asserted from the replies and the executive's status.
 # Usage: commands.sh BUILD SOURCE BUS_PORT LCM_PORT
 set -u
@@ -49,6 +49,21 @@ expect_ok switch ctc
 expect_ok omega 80
 status=$(cmd status) || fail "no status"
 [[ "$status" == *"ACTIVE running"* ]] || fail "not running after the switches: $status"
+# a commanded stop: the program decelerates (jerk-limited online move) to rest and holds there
+expect_ok stop
+for _ in $(seq 30); do status=$(cmd status); [[ "$status" == *"running"* ]] || break; sleep 0.1; done
+[[ "$status" == "state ACTIVE" ]] || fail "still running after stop: $status"
+# joint moves: out of range and malformed targets refused, then a move retargeted mid-way
+expect_rejected "outside joint 1's range" move-joints 500,0,0,0,0,0
+expect_rejected "outside joint 3's range" move-joints 0,0,nan,0,0,0
+expect_ok move-joints 10,5,8,20,15,30
+sleep 0.2
+expect_rejected "a joint move is running" start
+expect_ok move-joints 5,3,4,10,8,15
+expect_ok move-to-start
+sleep 3
+status=$(cmd status)
+[[ "$status" == "state ACTIVE" ]] || fail "after the moves: $status"
 expect_ok --wait-state QUICK_STOP quick-stop
 expect_rejected "reset first" start
 expect_ok --wait-state INACTIVE reset

@@ -143,7 +143,8 @@ static const char *controller_name(int c)
 static const char *command_name(int k)
 {
     static const char *names[] = {"?", "ACTIVATE", "DEACTIVATE", "START", "SWITCH_CONTROLLER", "SET_GAINS",
-                                  "QUICK_STOP", "RESET", "SHUTDOWN", "MOVE_TO_START"};
+                                  "QUICK_STOP", "RESET", "SHUTDOWN", "MOVE_TO_START",
+                                  "MOVE_JOINTS", "STOP"};
     return k >= 1 && k <= 9 ? names[k] : "?";
 }
 

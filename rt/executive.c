@@ -184,6 +184,7 @@ static int plan_online(rt_executive *ex, const double *target, char *why, size_t
     const int n = ex->model->dof;
     double q[IRB140_MAX_DOF], qd[IRB140_MAX_DOF], qdd[IRB140_MAX_DOF];
     irb140_online_limits lim[IRB140_MAX_DOF];
+    irb140_online_move next; /* the running move stays until this one is accepted */
     int rc = reference_now(ex, q, qd, qdd);
     for (int i = 0; i < n && rc == 0; ++i) {
         const irb140_link *l = &ex->model->link[i];
@@ -195,13 +196,24 @@ static int plan_online(rt_executive *ex, const double *target, char *why, size_t
     irb140_error err;
     memset(&err, 0, sizeof err);
     if (rc == 0)
-        rc = target ? irb140_online_move_plan(&ex->om, n, q, qd, qdd, target, lim, &err)
-                    : irb140_online_move_stop(&ex->om, n, q, qd, qdd, lim, &err);
+        rc = target ? irb140_online_move_plan(&next, n, q, qd, qdd, target, lim, &err)
+                    : irb140_online_move_stop(&next, n, q, qd, qdd, lim, &err);
     if (rc) {
         snprintf(why, size, "joint move refused: %.16s: %.110s", err.key,
                  err.message[0] ? err.message : irb140_strerror(rc));
         return rc;
     }
+    for (int i = 0; i < n; ++i) { /* a moving start may overshoot its target: stay in range */
+        double lo, hi;
+        irb140_online_move_range(&next, i, &lo, &hi);
+        if (lo < ex->model->link[i].q_min || hi > ex->model->link[i].q_max) {
+            snprintf(why, size, "joint move refused: joint %d would reach [%ld, %ld] mrad, outside [%ld, %ld] mrad",
+                     i + 1, (long)(lo * 1000), (long)(hi * 1000), (long)(ex->model->link[i].q_min * 1000),
+                     (long)(ex->model->link[i].q_max * 1000));
+            return IRB140_E_JOINT_LIMIT;
+        }
+    }
+    ex->om = next;
     ex->online = 1;
     ex->om_cycles = 0;
     return 0;

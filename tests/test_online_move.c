@@ -68,6 +68,38 @@ static void test_synchronised(void **state)
         }
 }
 
+/* Retargeting mid-move: the new move starts in the old one's state, stays within the limits
+ * (by sampling), and irb140_online_move_range matches the sampled extremes (it overshoots). */
+static void test_retarget_and_range(void **state)
+{
+    (void)state;
+    irb140_online_move a, b;
+    const double p0 = 0.0, pf = 2.0, back = 0.5;
+    assert_int_equal(irb140_online_move_plan(&a, 1, &p0, NULL, NULL, &pf, &L, NULL), 0);
+    double p, v, acc;
+    irb140_online_move_eval(&a, 0.9, &p, &v, &acc);
+    assert_true(v > 1.0); /* moving forward fast */
+    assert_int_equal(irb140_online_move_plan(&b, 1, &p, &v, &acc, &back, &L, NULL), 0);
+    double p1, v1, a1;
+    irb140_online_move_eval(&b, 0.0, &p1, &v1, &a1);
+    assert_true(p1 == p && v1 == v && a1 == acc);
+    double lo = p, hi = p, prev_a = acc;
+    const double dt = 1e-4;
+    for (double t = dt; t <= b.T + dt; t += dt) {
+        irb140_online_move_eval(&b, t, &p1, &v1, &a1);
+        assert_true(fabs(v1) <= L.v_max * (1 + 1e-9) && fabs(a1) <= L.a_max * (1 + 1e-9));
+        assert_true(fabs(a1 - prev_a) <= L.j_max * dt * (1 + 1e-9));
+        prev_a = a1;
+        lo = fmin(lo, p1);
+        hi = fmax(hi, p1);
+    }
+    assert_true(fabs(p1 - back) < 1e-12);
+    double rlo, rhi;
+    irb140_online_move_range(&b, 0, &rlo, &rhi);
+    assert_true(hi > p + 0.05); /* it overshoots before coming back */
+    assert_true(rhi >= hi - 1e-12 && rhi - hi < 1e-6 && fabs(rlo - lo) < 1e-6 && rlo <= lo + 1e-12);
+}
+
 static void test_bad_input(void **state)
 {
     (void)state;
@@ -93,6 +125,7 @@ int main(void)
         cmocka_unit_test(test_rest_to_rest_closed_form),
         cmocka_unit_test(test_stop_closed_form),
         cmocka_unit_test(test_synchronised),
+        cmocka_unit_test(test_retarget_and_range),
         cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -448,3 +448,38 @@ void irb140_online_move_eval(const irb140_online_move *m, double t, double *p, d
         if (a) a[i] = ai;
     }
 }
+
+/* Roots of v + a·τ + J·τ²/2 = 0 inside (0, dt); returns how many (0..2). */
+static int velocity_zeros(double v, double a, double J, double dt, double tau[2])
+{
+    int n = 0;
+    if (J == 0.0) {
+        if (a != 0.0 && -v / a > 0.0 && -v / a < dt) tau[n++] = -v / a;
+        return n;
+    }
+    const double disc = a * a - 2.0 * J * v;
+    if (disc < 0.0) return 0;
+    const double r = sqrt(disc);
+    const double c[2] = {(-a - r) / J, (-a + r) / J};
+    for (int k = 0; k < 2; k++)
+        if (c[k] > 0.0 && c[k] < dt) tau[n++] = c[k];
+    return n;
+}
+
+void irb140_online_move_range(const irb140_online_move *m, int i, double *lo, double *hi)
+{
+    const irb140_online_profile *q = &m->prof[i];
+    *lo = *hi = q->p[0];
+    for (int k = 0; k < IRB140_ONLINE_PHASES; k++) {
+        double tau[2];
+        const int n = velocity_zeros(q->v[k], q->a[k], q->j[k], q->t[k + 1] - q->t[k], tau);
+        for (int r = 0; r < n; r++) {
+            double p = q->p[k], v = q->v[k], a = q->a[k];
+            advance(&p, &v, &a, tau[r], q->j[k]);
+            *lo = fmin(*lo, p);
+            *hi = fmax(*hi, p);
+        }
+        *lo = fmin(*lo, q->p[k + 1]);
+        *hi = fmax(*hi, q->p[k + 1]);
+    }
+}

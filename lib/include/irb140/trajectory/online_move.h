@@ -95,6 +95,10 @@ int irb140_online_move_plan(irb140_online_move *m, int n, const double *p0, cons
  */
 void irb140_online_move_eval(const irb140_online_move *m, double t, double *p, double *v, double *a);
 
+/** Least and greatest position of joint i over the move (*lo, *hi, rad): the boundary states
+ *  and the instants where v = 0 inside a phase (a root of the phase's quadratic v(τ)). */
+void irb140_online_move_range(const irb140_online_move *m, int i, double *lo, double *hi);
+
 /** A braking move: every joint from (p0, v0, a0) to rest as fast as the limits allow,
  *  synchronised (the target is each joint's stopping point). Same returns as _plan(). */
 int irb140_online_move_stop(irb140_online_move *m, int n, const double *p0, const double *v0,

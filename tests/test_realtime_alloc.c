@@ -134,6 +134,35 @@ static void run_counted(rt_call fn, const char *what)
     }
 }
 
+static int online_planned;
+
+/* Online jerk-limited moves: plan (from the random state, to the home pose), stop, sample. */
+static void call_online(const irb140_model *m, irb140_data *d, const double *q, const double *qd,
+                        const double *qdd)
+{
+    (void)d;
+    irb140_online_limits lim[6];
+    const double home[6] = {0, 0, 0, 0, 0, 0};
+    for (int i = 0; i < 6; ++i) lim[i] = (irb140_online_limits){3.0, 10.0, 100.0};
+    double v0[6], a0[6], p[6], v[6], a[6];
+    for (int i = 0; i < 6; ++i) {
+        a0[i] = qdd[i] * 2.0 > 10.0 ? 10.0 : qdd[i] * 2.0 < -10.0 ? -10.0 : qdd[i] * 2.0;
+        v0[i] = qd[i] * 0.5; /* |v0| <= 1, |a0|²/(2j) <= 0.5: within the limits */
+    }
+    irb140_online_move mv;
+    irb140_error err;
+    if (irb140_online_move_plan(&mv, 6, q, v0, a0, home, lim, &err) == 0) online_planned++;
+    if (online_planned)
+        for (double t = 0; t < mv.T + 0.1; t += 0.05) irb140_online_move_eval(&mv, t, p, v, a);
+    if (irb140_online_move_stop(&mv, 6, q, v0, a0, lim, &err) == 0) irb140_online_move_eval(&mv, 0.01, p, v, a);
+}
+
+static void test_online_allocation_free(void **state)
+{
+    (void)state;
+    run_counted(call_online, "online move");
+    assert_int_equal(online_planned, 500); /* every state was planned, not refused */
+}
 static void test_kinematics_allocation_free(void **state) { (void)state; run_counted(call_kinematics, "kinematics"); }
 static void test_ik_allocation_free(void **state) { (void)state; run_counted(call_ik, "ik"); }
 static void test_dynamics_allocation_free(void **state) { (void)state; run_counted(call_dynamics, "dynamics"); }
@@ -158,6 +187,7 @@ int main(void)
         cmocka_unit_test(test_kinematics_allocation_free),
         cmocka_unit_test(test_ik_allocation_free),
         cmocka_unit_test(test_dynamics_allocation_free),
+        cmocka_unit_test(test_online_allocation_free),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -151,9 +151,10 @@ static void call_online(const irb140_model *m, irb140_data *d, const double *q, 
     }
     irb140_online_move mv;
     irb140_error err;
-    if (irb140_online_move_plan(&mv, 6, q, v0, a0, home, lim, &err) == 0) online_planned++;
-    if (online_planned)
+    if (irb140_online_move_plan(&mv, 6, q, v0, a0, home, lim, &err) == 0) {
+        online_planned++;
         for (double t = 0; t < mv.T + 0.1; t += 0.05) irb140_online_move_eval(&mv, t, p, v, a);
+    }
     if (irb140_online_move_stop(&mv, 6, q, v0, a0, lim, &err) == 0) irb140_online_move_eval(&mv, 0.01, p, v, a);
 }
 

@@ -17,6 +17,10 @@
  *   min_window_rate HZ         lowest cycles/s of a LOOP_STATS window (real time)
  *   final_stats overruns O frames_lost L frames_late T cycles C seconds S
  *   last_status STATE accepted A rejected R
+ *   offprogram_ref_step cycles N dq X dqd Y dqdd Z
+ *                              largest change of the reference (q_des, qd_des, qdd_des, any
+ *                              joint, rad·) from one cycle to the next while ACTIVE and outside
+ *                              the program (holds, online moves, stops; N such cycle pairs)
  * Exit status 0 when the log could be read to its end, 1 otherwise.
  */
 #define _GNU_SOURCE
@@ -54,6 +58,8 @@ typedef struct result {
     int64_t last_fresh_cycle;
     int max_run_recovered, run_at_fault;
     long cycle_gaps, nonfinite, tau_outside_active;
+    long ref_pairs;
+    double ref_dq, ref_dqd, ref_dqdd;
     double min_window_rate;
     int have_final;
     int64_t overruns, frames_lost, frames_late, final_cycles;
@@ -158,10 +164,30 @@ static void on_joint_state(result *r, pass_state *ps, const lcm_eventlog_event_t
     if (all && (r->fault_cycle < 0 || js.cycle < r->fault_cycle)) r->last_fresh_cycle = js.cycle;
 }
 
+/* The reference's step from the previous cycle's record, outside the program while ACTIVE. */
+static void reference_step(result *r, const irb140_msg_controller_state_t *cs)
+{
+    static irb140_msg_controller_state_t prev;
+    static int have;
+    const int active = IRB140_MSG_EXEC_STATUS_T_ACTIVE;
+    if (have && cs->cycle == prev.cycle + 1 && prev.move_index < 0 && cs->move_index < 0 &&
+        state_at(r, prev.cycle) == active && state_at(r, cs->cycle) == active) {
+        r->ref_pairs++;
+        for (int i = 0; i < 6; ++i) {
+            r->ref_dq = fmax(r->ref_dq, fabs(cs->q_des[i] - prev.q_des[i]));
+            r->ref_dqd = fmax(r->ref_dqd, fabs(cs->qd_des[i] - prev.qd_des[i]));
+            r->ref_dqdd = fmax(r->ref_dqdd, fabs(cs->qdd_des[i] - prev.qdd_des[i]));
+        }
+    }
+    prev = *cs;
+    have = 1;
+}
+
 static void on_controller_state(result *r, const lcm_eventlog_event_t *ev)
 {
     irb140_msg_controller_state_t cs;
     if (irb140_msg_controller_state_t_decode(ev->data, 0, ev->datalen, &cs) < 0) return;
+    reference_step(r, &cs);
     int nonzero = 0;
     for (int i = 0; i < 6; ++i) {
         if (!isfinite(cs.tau_cmd[i]) || !isfinite(cs.tau_raw[i])) r->nonfinite++;
@@ -229,5 +255,6 @@ int main(int argc, char **argv)
                (long long)r.overruns, (long long)r.frames_lost, (long long)r.frames_late, (long long)r.final_cycles,
                r.final_seconds);
     printf("last_status %s accepted %lld rejected %lld\n", r.last_state, (long long)r.accepted, (long long)r.rejected);
+    printf("offprogram_ref_step cycles %ld dq %.6g dqd %.6g dqdd %.6g\n", r.ref_pairs, r.ref_dq, r.ref_dqd, r.ref_dqdd);
     return complete ? 0 : 1;
 }

@@ -76,6 +76,17 @@ wait "$rt_pid"; rc=$?
 [[ $rc -eq 0 ]] || fail "executive exit status $rc"
 grep -q "final state INACTIVE" "$work/rt.log" || fail "final state is not INACTIVE"
 grep -q "FAULT" "$work/rt.log" && fail "a FAULT happened"
+# outside the program (hold, the stop, the joint moves and their retargets, the move to the
+# start) the reference is jerk-limited: its acceleration changes by at most
+# j_max·dt = 10·0.25·qdd_max·dt per cycle (largest qdd_max of models/irb140.yaml, 4000 °/s²,
+# 500 Hz), its velocity by at most a_max·dt (the stop starts below these limits: no widening)
+steps=$("$build/rt/tests/check_log" "$work/run.lcm" | grep '^offprogram_ref_step') || fail "check_log failed"
+echo "$steps"
+read -r _ _ pairs _ dq _ dqd _ dqdd <<<"$steps"
+awk -v n="$pairs" -v dqd="$dqd" -v dqdd="$dqdd" 'BEGIN {
+  amax = 0.25 * 4000 * 3.14159265358979 / 180; dt = 1 / 500.0
+  exit !(n > 1000 && dqd <= amax * dt * 1.000001 && dqdd <= 10 * amax * dt * 1.000001) }' ||
+  fail "reference not jerk-limited outside the program: $steps"
 # the switch to the PID was bumpless (the torque step no bigger than the ordinary ones)
 "$build/rt/switch_check" "$work/run.lcm" || fail "controller switch not bumpless (see above)"
 echo "PASS"

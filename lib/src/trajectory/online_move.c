@@ -176,11 +176,13 @@ static double g_dip(const joint_ctx *c, double a1, double D)
     return dip_dist(c, a1, &T) - D;
 }
 
-/* Monotone brakes (no velocity extremum inside: less braking first, then more), as the
- * roots of dist(a1) = D over a1 in [−a_max, a_max]. */
+/* Dip brakes (a jerk ramp a0 → a1, then the time-optimal VC(v1, a1 → 0): e.g. less
+ * braking first, then more), as the roots of dist(a1) = D over the reachable a1 (below). */
 static void dip_optimum(const joint_ctx *c, member *best)
 {
-    const double am = c->lim.a_max;
+    /* |a1| past |a0| + sqrt(4 j_max v_max) changes the velocity by more than 2 v_max: only
+       the reachable range is scanned (with a_max ≫ that, a uniform scan would miss roots) */
+    const double am = fmin(c->lim.a_max, fabs(c->a0) + sqrt(4.0 * c->lim.j_max * c->lim.v_max));
     double x0 = -am, g0 = g_dip(c, x0, c->D);
     for (int k = 1; k <= SCAN; k++) {
         const double x1 = -am + 2.0 * am * k / SCAN, g1 = g_dip(c, x1, c->D);

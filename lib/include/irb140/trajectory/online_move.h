@@ -20,9 +20,13 @@
  *   Distance of the two changes: f(vp) = dist VC(v0, a0 → vp) + dist VC(vp → 0), and with
  *   D = pf − p0 the move needs f(vp) + vp·t_3 = D.
  * Time-optimal duration T_i: the least duration over the candidates
- *   - vp = ±v_max with t_3 = (D − f(vp))/vp >= 0 (the limit reached), and
+ *   - vp = ±v_max with t_3 = (D − f(vp))/vp >= 0 (the limit reached),
  *   - every root of f(vp) = D on [−v_max, v_max] with t_3 = 0 (found by a 64-point scan of f
- *     and bisection to machine precision; f is continuous).
+ *     and bisection to machine precision; f is continuous), and
+ *   - the dip brakes: a jerk ramp a0 → a1 (phase 0), then VC(v1, a1 → 0) (phases 4-6), for
+ *     every root a1 of their distance = D with |a1| <= min(a_max, |a0| + sqrt(4 j_max v_max))
+ *     and |v| <= v_max throughout (the moves whose acceleration never returns to 0 on the
+ *     way, e.g. braking less first to reach a target just past the stopping point).
  * The only switching pattern of an optimal jerk-limited move is bang-zero-bang jerk with
  * plateaus only at an active limit, which is this family (Pontryagin).
  *

@@ -176,27 +176,44 @@ static double g_dip(const joint_ctx *c, double a1, double D)
     return dip_dist(c, a1, &T) - D;
 }
 
-/* Dip brakes (a jerk ramp a0 → a1, then the time-optimal VC(v1, a1 → 0): e.g. less
- * braking first, then more), as the roots of dist(a1) = D over the reachable a1 (below). */
-static void dip_optimum(const joint_ctx *c, member *best)
+/* Roots of g = target on [lo, hi]: a uniform scan of SCAN cells (the cell holding `kink`,
+ * where g has a corner and may turn, is split there) and bisection; each root goes to take(). */
+typedef void (*root_fn)(const joint_ctx *c, double r, member *best);
+
+static void scan_roots(scalar_fn g, const joint_ctx *c, double target, double lo, double hi, double kink,
+                       root_fn take, member *best)
 {
-    /* |a1| past |a0| + sqrt(4 j_max v_max) changes the velocity by more than 2 v_max: only
-       the reachable range is scanned (with a_max ≫ that, a uniform scan would miss roots) */
-    const double am = fmin(c->lim.a_max, fabs(c->a0) + sqrt(4.0 * c->lim.j_max * c->lim.v_max));
-    double x0 = -am, g0 = g_dip(c, x0, c->D);
+    double x0 = lo, g0 = g(c, lo, target);
     for (int k = 1; k <= SCAN; k++) {
-        const double x1 = -am + 2.0 * am * k / SCAN, g1 = g_dip(c, x1, c->D);
-        if (fabs(g0) < INFINITY && fabs(g1) < INFINITY && ((g0 <= 0.0) != (g1 <= 0.0) || g1 == 0.0)) {
-            const double r = g1 == 0.0 ? x1 : bisect(g_dip, c, c->D, x0, x1);
-            double T;
-            if (dip_dist(c, r, &T) < INFINITY && T < best->T) *best = (member){r, 0.0, T, 1};
+        const double xk = lo + (hi - lo) * k / SCAN;
+        for (int part = (kink > x0 && kink < xk) ? 0 : 1; part < 2; part++) {
+            const double x1 = part ? xk : kink, g1 = g(c, x1, target);
+            if (fabs(g0) < INFINITY && fabs(g1) < INFINITY && ((g0 <= 0.0) != (g1 <= 0.0) || g1 == 0.0))
+                take(c, g1 == 0.0 ? x1 : bisect(g, c, target, x0, x1), best);
+            x0 = x1;
+            g0 = g1;
         }
-        x0 = x1;
-        g0 = g1;
     }
 }
 
-/* The time-optimal member: cruise at ±v_max, or a root of f(vp) = D without cruise. */
+static void take_peak(const joint_ctx *c, double r, member *best)
+{
+    double T;
+    two_changes(c, r, &T);
+    consider(best, r, 0.0, T);
+}
+
+static void take_dip(const joint_ctx *c, double r, member *best)
+{
+    double T;
+    if (dip_dist(c, r, &T) < INFINITY && T < best->T) *best = (member){r, 0.0, T, 1};
+}
+
+/* The time-optimal member: cruise at ±v_max; a root of f(vp) = D without cruise (f turns at
+ * vp = v_r, where VC(v0, a0 → vp) changes direction); or a dip brake, a jerk ramp a0 → a1
+ * then VC(v1, a1 → 0) (e.g. braking less first), at a root of its distance = D (it turns at
+ * a1 = a0). |a1| past |a0| + sqrt(4 j_max v_max) changes the velocity by more than 2 v_max:
+ * only that range is scanned (with a_max ≫ it, a scan over ±a_max would miss roots). */
 static member joint_optimum(const joint_ctx *c)
 {
     member best = {0.0, 0.0, INFINITY, 0};
@@ -206,19 +223,10 @@ static member joint_optimum(const joint_ctx *c)
         const double T = cruise_time(c, s * vm, &t3);
         if (T < INFINITY) consider(&best, s * vm, t3, T);
     }
-    double x0 = -vm, g0 = g_dist(c, x0, c->D);
-    for (int k = 1; k <= SCAN; k++) {
-        const double x1 = -vm + 2.0 * vm * k / SCAN, g1 = g_dist(c, x1, c->D);
-        if ((g0 <= 0.0) != (g1 <= 0.0) || g1 == 0.0) {
-            const double r = g1 == 0.0 ? x1 : bisect(g_dist, c, c->D, x0, x1);
-            double T;
-            two_changes(c, r, &T);
-            consider(&best, r, 0.0, T);
-        }
-        x0 = x1;
-        g0 = g1;
-    }
-    dip_optimum(c, &best);
+    const double vr = c->v0 + c->a0 * fabs(c->a0) / (2.0 * c->lim.j_max);
+    scan_roots(g_dist, c, c->D, -vm, vm, vr, take_peak, &best);
+    const double am = fmin(c->lim.a_max, fabs(c->a0) + sqrt(4.0 * c->lim.j_max * vm));
+    scan_roots(g_dip, c, c->D, -am, am, c->a0, take_dip, &best);
     return best;
 }
 

@@ -29,7 +29,8 @@ typedef struct joint_ctx {
  * with dip set, the monotone brake: a jerk ramp a0 → a1 = vp, then VC(v1, a1 → 0). */
 typedef struct member {
     double vp, t3, T;
-    int dip;
+    int dip;   /* 1: dip brake; 2: a ramp a0 → vp, then the dip brake with a2 (synchronisation) */
+    double a2;
 } member;
 
 static void vel_change(double v, double a, double w, const irb140_online_limits *l, vc3 *o)
@@ -134,28 +135,36 @@ static void consider(member *best, double vp, double t3, double T)
 static void member_phases(const joint_ctx *c, const member *m, double dt[7], double jk[7])
 {
     vc3 A, B;
+    const double jm = c->lim.j_max;
     if (m->dip) {
-        const double a1 = m->vp, J = a1 >= c->a0 ? c->lim.j_max : -c->lim.j_max;
+        /* one ramp a0 → a1 (dip 1), or two: a0 → vp → a2 (dip 2); then VC(v, a → 0) */
+        const double a1 = m->vp, J = a1 >= c->a0 ? jm : -jm;
         double p = 0.0, v = c->v0, a = c->a0;
         advance(&p, &v, &a, (a1 - c->a0) / J, J);
         A = (vc3){{(a1 - c->a0) / J, 0.0, 0.0}, {J, 0.0, 0.0}};
-        vel_change(v, a1, 0.0, &c->lim, &B);
+        if (m->dip == 2) {
+            const double J2 = m->a2 >= a1 ? jm : -jm;
+            A.t[2] = (m->a2 - a1) / J2;
+            A.j[2] = J2;
+            advance(&p, &v, &a, A.t[2], J2);
+        }
+        vel_change(v, m->dip == 2 ? m->a2 : a1, 0.0, &c->lim, &B);
     } else {
         vel_change(c->v0, c->a0, m->vp, &c->lim, &A);
         vel_change(m->vp, 0.0, 0.0, &c->lim, &B);
     }
-    const double d7[7] = {A.t[0], A.t[1], A.t[2], m->t3, B.t[0], B.t[1], B.t[2]};
+    const double t3 = m->dip ? 0.0 : m->t3;
+    const double d7[7] = {A.t[0], A.t[1], A.t[2], t3, B.t[0], B.t[1], B.t[2]};
     const double j7[7] = {A.j[0], A.j[1], A.j[2], 0.0, B.j[0], B.j[1], B.j[2]};
     memcpy(dt, d7, sizeof d7);
     memcpy(jk, j7, sizeof j7);
 }
 
-/* Distance of the monotone brake with dip a1 (+inf when a velocity passes v_max); *T its time. */
-static double dip_dist(const joint_ctx *c, double a1, double *T)
+/* Distance of a dip member (+inf when a velocity passes v_max); *T its time. */
+static double member_dist(const joint_ctx *c, const member *m, double *T)
 {
     double dt[7], jk[7], p = 0.0, v = c->v0, a = c->a0;
-    const member m = {a1, 0.0, 0.0, 1};
-    member_phases(c, &m, dt, jk);
+    member_phases(c, m, dt, jk);
     *T = 0.0;
     for (int k = 0; k < 7; k++) {
         /* a velocity extremum inside the phase: where a crosses 0 */
@@ -168,6 +177,12 @@ static double dip_dist(const joint_ctx *c, double a1, double *T)
         *T += dt[k];
     }
     return p;
+}
+
+static double dip_dist(const joint_ctx *c, double a1, double *T)
+{
+    const member m = {a1, 0.0, 0.0, 1, 0.0};
+    return member_dist(c, &m, T);
 }
 
 static double g_dip(const joint_ctx *c, double a1, double D)
@@ -206,7 +221,7 @@ static void take_peak(const joint_ctx *c, double r, member *best)
 static void take_dip(const joint_ctx *c, double r, member *best)
 {
     double T;
-    if (dip_dist(c, r, &T) < INFINITY && T < best->T) *best = (member){r, 0.0, T, 1};
+    if (dip_dist(c, r, &T) < INFINITY && T < best->T) *best = (member){r, 0.0, T, 1, 0.0};
 }
 
 /* The time-optimal member: cruise at ±v_max; a root of f(vp) = D without cruise (f turns at
@@ -216,7 +231,7 @@ static void take_dip(const joint_ctx *c, double r, member *best)
  * only that range is scanned (with a_max ≫ it, a scan over ±a_max would miss roots). */
 static member joint_optimum(const joint_ctx *c)
 {
-    member best = {0.0, 0.0, INFINITY, 0};
+    member best = {0.0, 0.0, INFINITY, 0, 0.0};
     const double vm = c->lim.v_max;
     for (int s = -1; s <= 1; s += 2) {
         double t3;
@@ -282,7 +297,7 @@ static int joint_of_duration(const joint_ctx *c, double T, member *out, double *
             if (ha < INFINITY && hb < INFINITY && (ha <= 0.0) != (hb <= 0.0)) {
                 const double r = bisect(g_time, c, T, a, b);
                 cruise_time(c, r, &t3);
-                *out = (member){r, fmax(t3, 0.0), T, 0};
+                *out = (member){r, fmax(t3, 0.0), T, 0, 0.0};
                 found = 1;
             }
             x0 = x1;
@@ -363,6 +378,59 @@ static joint_ctx context(int i, const double *p0, const double *v0, const double
     return c;
 }
 
+/* The shortest dip brake after a ramp a0 → ap (dip 2), all within |v| <= v_max: its total
+ * time, *a2 its second ramp's end; +inf when there is none. */
+static double prefixed_dip_time(const joint_ctx *c, double ap, double *a2)
+{
+    const double jm = c->lim.j_max, J = ap >= c->a0 ? jm : -jm, t0 = (ap - c->a0) / J;
+    const member ramp = {ap, 0.0, 0.0, 2, ap}; /* the ramp alone, then VC(v, ap → 0) */
+    double Tr;
+    if (member_dist(c, &ramp, &Tr) == INFINITY) return INFINITY;
+    double p = 0.0, v = c->v0, a = c->a0;
+    advance(&p, &v, &a, t0, J);
+    if (fabs(v + ap * fabs(ap) / (2.0 * jm)) > c->lim.v_max * (1.0 + SLACK)) return INFINITY;
+    const joint_ctx c2 = {v, ap, c->D - p, c->lim};
+    member best = {0.0, 0.0, INFINITY, 0, 0.0};
+    const double am = fmin(c->lim.a_max, fabs(ap) + sqrt(4.0 * jm * c->lim.v_max));
+    scan_roots(g_dip, &c2, c2.D, -am, am, ap, take_dip, &best);
+    *a2 = best.vp;
+    return t0 + best.T;
+}
+
+static double g_prefixed(const joint_ctx *c, double ap, double T)
+{
+    double a2;
+    return prefixed_dip_time(c, ap, &a2) - T;
+}
+
+/* A member of duration exactly T of the form ramp a0 → ap, ramp ap → a2, VC(v, a2 → 0) (a
+ * profile whose acceleration changes sign twice without a zero plateau, where the cruise
+ * family has a blocked interval). Scans ap; returns 0 or -1. */
+static int prefixed_of_duration(const joint_ctx *c, double T, member *out)
+{
+    const double am = fmin(c->lim.a_max, fabs(c->a0) + sqrt(4.0 * c->lim.j_max * c->lim.v_max));
+    double x0 = -am, h0 = g_prefixed(c, x0, T);
+    for (int k = 1; k <= SCAN; k++) {
+        const double x1 = -am + 2.0 * am * k / SCAN, h1 = g_prefixed(c, x1, T);
+        if (fabs(h0) < INFINITY && fabs(h1) < INFINITY && (h0 <= 0.0) != (h1 <= 0.0)) {
+            const double ap = bisect(g_prefixed, c, T, x0, x1);
+            double a2;
+            const double Tp = prefixed_dip_time(c, ap, &a2);
+            member m = {ap, 0.0, Tp, 2, a2}, probe = m;
+            double Tm;
+            /* the inner shortest root may jump with ap: keep only an exact, valid member */
+            if (fabs(Tp - T) <= 1e-9 * (1.0 + T) && fabs(member_dist(c, &probe, &Tm) - c->D) <= 1e-10 * (1.0 + fabs(c->D))) {
+                m.T = T;
+                *out = m;
+                return 0;
+            }
+        }
+        x0 = x1;
+        h0 = h1;
+    }
+    return -1;
+}
+
 /* Members of every joint for duration T; on a blocked interval, T grows (at most twice). */
 static int synchronise(const joint_ctx *c, const double *p0, const double *pf, int n, double *T, member *mem)
 {
@@ -374,11 +442,11 @@ static int synchronise(const joint_ctx *c, const double *p0, const double *pf, i
             if (at_stopping_point(&c[i], p0[i], pf[i])) { /* brake, then wait */
                 double Tb;
                 two_changes(&c[i], 0.0, &Tb);
-                mem[i] = (member){0.0, fmax(*T - Tb, 0.0), *T, 0};
+                mem[i] = (member){0.0, fmax(*T - Tb, 0.0), *T, 0, 0.0};
                 continue;
             }
             double T_far;
-            if (joint_of_duration(&c[i], *T, &mem[i], &T_far) != 0) {
+            if (joint_of_duration(&c[i], *T, &mem[i], &T_far) != 0 && prefixed_of_duration(&c[i], *T, &mem[i]) != 0) {
                 ok = 0;
                 T_next = fmax(T_next, T_far);
             }

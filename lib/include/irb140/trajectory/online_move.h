@@ -32,10 +32,11 @@
  *
  * Time synchronisation: every joint takes T = max_i T_i and all arrive together. A joint
  * with T_i < T cruises at a lower |vc| (same direction): T(vc) = TVC(v0,a0→vc) + TVC(vc→0)
- * + (D − f(vc))/vc, solved for T(vc) = T by scan and bisection. T(vc) → ∞ as vc → 0 and is
- * continuous, so every T at or after the first root of f = D from vc = 0 is reachable; when
- * a joint cannot take exactly T (a blocked interval), T grows to the least duration every
- * joint can take from that set.
+ * + (D − f(vc))/vc, solved for T(vc) = T by scan and bisection (T(vc) → ∞ as vc → 0). Where
+ * that family has a blocked interval, the joint takes two ramps a0 → ap → a2 and then
+ * VC(v, a2 → 0) (acceleration changing sign twice without a zero plateau): for each ap the
+ * shortest a2 with the distance D, and ap solved for the duration T. Only if neither works
+ * does T grow, to the least duration from which on the cruise family reaches every T.
  *
  * Limits of the interface: the target is at rest (v = a = 0). Refused (IRB140_E_NONFINITE
  * or IRB140_E_INVAL, the joint and value named in err): a non-finite value, a limit <= 0,

@@ -3,7 +3,8 @@
  *   plan   setup of a synchronised 6-joint move from a random moving state (|v0| < v_max,
  *          |a0| < a_max) to a random target at rest: per-joint optimum + synchronisation;
  *   eval   the per-cycle sample of all 6 joints (p, v, a) at a random instant of the move:
- *          the cost the executive pays every control cycle (goal: <= 1 µs).
+ *          the cost the executive pays every control cycle (goal: <= 1 µs);
+ *   the slowest plan of the moves (best of 5 each).
  * Limits as the executive's online moves at full scale: v_max = qd_max, a_max = qdd_max,
  * j_max = 10·a_max. 256 random moves; median/min/max over batches.
  */
@@ -89,6 +90,20 @@ int main(void)
     bench_print_header("Online jerk-limited moves, 6 joints, ns per call");
     bench_print_row("plan (setup, synchronised)", bench_run(b_plan, c, 256, 21), 0);
     bench_print_row("eval (per cycle, p v a)", bench_run(b_eval, c, 10000, 51), 1000);
+    /* the slowest plan of the moves: each move's best of 5 (a rare joint needs the two-ramp
+       synchronisation, a scan inside a scan) */
+    double worst = 0.0;
+    int worst_at = 0;
+    for (int i = 0; i < MOVES; ++i) {
+        double best = 1e30;
+        for (int r = 0; r < 5; ++r) {
+            const double t0 = bench_now_ns();
+            b_plan(c, i);
+            best = fmin(best, bench_now_ns() - t0);
+        }
+        if (best > worst) worst = best, worst_at = i;
+    }
+    printf("slowest plan of the %d moves: %.0f ns (move %d, best of 5)\n", MOVES, worst, worst_at);
     free(c);
     return 0;
 }

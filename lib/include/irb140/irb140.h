@@ -9,6 +9,7 @@
 #include "irb140/dynamics/dynamics.h"
 #include "irb140/trajectory/trajectory.h"
 #include "irb140/trajectory/program.h"
+#include "irb140/timing/timing.h"
 #include "irb140/control/controller.h"
 #include "irb140/sim/simulation.h"
 #endif

@@ -65,10 +65,32 @@ static int target(pctx *c, yaml_node_t *n, const char *key, irb140_target *t)
     return IRB140_OK;
 }
 
-/* speed: a number in m/s or RAPID's vNNN (mm/s). */
-static int speed(pctx *c, const yaml_node_t *n, const char *key, double *out)
+/* speed: `max` or a percentage `80 %` of the time-optimal profile (max_speed, the fraction
+ * f in (0, 1]), else a number in m/s or RAPID's vNNN (mm/s); one excludes the other. */
+static int speed(pctx *c, const yaml_node_t *n, const char *key, irb140_move *mv)
 {
     const char *s = irb140_yaml_scalar(n);
+    const size_t len = s ? strlen(s) : 0;
+    if (s && !strcmp(s, "max")) {
+        mv->max_speed = 1.0;
+        mv->speed = 0.0;
+        return IRB140_OK;
+    }
+    if (len > 1 && s[len - 1] == '%') {
+        char *end;
+        const double p = strtod(s, &end);
+        while (*end == ' ') ++end;
+        if (*end != '%' || !isfinite(p))
+            return irb140_yaml_fail(&c->r, IRB140_E_PARSE, n, key, "bad speed '%.40s' (max, NN %% or m/s)", s);
+        if (!(p > 0.0 && p <= 100.0))
+            return irb140_yaml_fail(&c->r, IRB140_E_RANGE, n, key,
+                                    "speed %.6g %% of the time-optimal profile is not in (0, 100]", p);
+        mv->max_speed = p / 100.0;
+        mv->speed = 0.0;
+        return IRB140_OK;
+    }
+    mv->max_speed = 0.0;
+    double *out = &mv->speed;
     if (s && (s[0] == 'v' || s[0] == 'V') && s[1]) {
         char *end;
         const double v = strtod(s + 1, &end);
@@ -117,7 +139,12 @@ static int timing(pctx *c, yaml_node_t **v, const char *path, irb140_move *mv)
                                 "fractions must be in (0, 0.5]");
     if (v[M_SPEED]) {
         irb140_yaml_key(k, sizeof k, "%s.speed", path);
-        if ((rc = speed(c, v[M_SPEED], k, &mv->speed))) return rc;
+        if ((rc = speed(c, v[M_SPEED], k, mv))) return rc;
+        if (mv->max_speed > 0.0 && (v[M_DURATION] || v[M_TIME]))
+            return irb140_yaml_fail(&c->r, IRB140_E_PARSE, v[M_SPEED], k,
+                                    "a time-optimal speed (max, NN %%) and a duration exclude each other");
+    } else if (v[M_DURATION] || v[M_TIME]) {
+        mv->max_speed = 0.0; /* the move's own duration overrides a default `speed: max` */
     }
     if (v[M_PROFILE]) {
         const char *s = irb140_yaml_scalar(v[M_PROFILE]);
@@ -321,8 +348,10 @@ static int parse_move(pctx *c, yaml_node_t *n, int idx, const irb140_move *defau
     if ((rc = timing(c, v, path, mv))) return rc;
     if ((rc = move_geometry_keys(c, n, v, path, mv))) return rc;
     if ((rc = move_geometry(c, v, path, mv))) return rc;
+    if (mv->max_speed > 0.0 && type == IRB140_MOVE_WAIT)
+        return irb140_yaml_fail(&c->r, IRB140_E_PARSE, n, path, "WaitTime has no speed");
     if (type != IRB140_MOVE_WAIT && !(mv->duration > 0.0) && !(mv->speed > 0.0) && !(mv->rot_speed > 0.0) &&
-        type != IRB140_MOVE_J)
+        !(mv->max_speed > 0.0) && type != IRB140_MOVE_J)
         return irb140_yaml_fail(&c->r, IRB140_E_PARSE, n, path,
                                 "%s needs a duration or a speed (here or in defaults)", move_types[type]);
     return IRB140_OK;

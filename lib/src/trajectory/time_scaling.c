@@ -9,6 +9,9 @@
  * with v = a(ta − tj) and v(T − ta) = 1. Second half by symmetry: s(τ) = 1 − s(T − τ),
  * ṡ(τ) = ṡ(T − τ), s̈(τ) = −s̈(T − τ), evaluated left-continuously so that the whole
  * profile is right-continuous (the pulse's switch at T/2 returns −a).
+ *
+ * A tabulated profile (trajectory.h, IRB140_PROFILE_TABLE) is evaluated on the interval
+ * [t_i, t_{i+1}) found by bisection: constant s̈ = u_i, so ṡ² is linear in s on it.
  */
 #include "kinematics/kinematics_internal.h"
 #include "irb140/trajectory/trajectory.h"
@@ -94,8 +97,45 @@ static void half(const irb140_time_scaling *ts, double tau, int left, double s[3
     }
 }
 
+int irb140_time_scaling_table(irb140_time_scaling *ts, int n, const double *sd, const double *t)
+{
+    if (!ts || n < 1 || !sd || !t || t[0] != 0.0) return IRB140_E_INVAL;
+    for (int i = 0; i <= n; ++i) {
+        if (!isfinite(sd[i]) || sd[i] < 0.0 || !isfinite(t[i])) return IRB140_E_INVAL;
+        if (i > 0 && !(t[i] > t[i - 1])) return IRB140_E_INVAL;
+    }
+    ts->T = t[n];
+    ts->ta = ts->tj = ts->v = ts->a = ts->j = 0.0;
+    ts->table_n = n;
+    ts->table_sd = sd;
+    ts->table_t = t;
+    return IRB140_OK;
+}
+
+/* Tabulated profile at 0 <= tau < T: the last i with t_i <= tau, then the constant-s̈ piece. */
+static void table_eval(const irb140_time_scaling *ts, double tau, double s[3])
+{
+    const int n = ts->table_n;
+    const double *t = ts->table_t, *sd = ts->table_sd, ds = 1.0 / n;
+    int lo = 0, hi = n - 1;
+    while (lo < hi) {
+        const int mid = (lo + hi + 1) / 2;
+        if (t[mid] <= tau) lo = mid;
+        else hi = mid - 1;
+    }
+    const double u = (sd[lo + 1] * sd[lo + 1] - sd[lo] * sd[lo]) / (2.0 * ds);
+    const double x = tau - t[lo];
+    s[2] = u;
+    s[1] = fmax(0.0, sd[lo] + u * x);
+    s[0] = fmin(1.0, lo * ds + sd[lo] * x + 0.5 * u * x * x);
+}
+
 void irb140_time_scaling_eval(const irb140_time_scaling *ts, double tau, double s[3])
 {
+    if (ts->table_n > 0 && tau >= 0.0 && tau < ts->T) {
+        table_eval(ts, tau, s);
+        return;
+    }
     if (!(tau > 0.0)) {
         if (tau == 0.0) {
             half(ts, 0.0, 0, s);

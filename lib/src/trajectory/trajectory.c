@@ -126,6 +126,17 @@ static int target_pose(const irb140_model *m, irb140_data *d, const irb140_targe
     return IRB140_OK;
 }
 
+/* Provisional duration of a time-optimal segment (trajectory.h): slow enough that the march
+ * checks its geometry at the usual step (TCP at 0.1 m/s, orientation at 0.5 rad/s, joints at
+ * half their qd_max, pulse profile), at least 0.5 s. The timing layer replaces it. */
+static double provisional_time(const irb140_model *m, const irb140_segment *seg)
+{
+    double T = fmax(seg->length / 0.1, seg->rot_angle / 0.5);
+    for (int i = 0; i < m->dof; ++i)
+        T = fmax(T, fabs(seg->q1[i] - seg->q0[i]) / (0.5 * m->link[i].qd_max));
+    return fmax(0.5, 2.0 * T);
+}
+
 /* Duration of a moving segment from its speeds (0 when nothing constrains it). */
 static double segment_time(const irb140_model *m, const irb140_move *mv, const irb140_segment *seg)
 {
@@ -273,11 +284,21 @@ static int segment_setup(const irb140_model *m, irb140_data *d, const irb140_pro
     int rc = segment_geometry(m, d, mv, q, pose, seg, &what);
     if (rc) return move_error(v, err, prog, n, i, rc, "%s: %s", seg->name, what);
     if (n >= IRB140_TRAJECTORY_MAX_SEGMENTS) return IRB140_E_RANGE;
+    const int plain = mv->type == IRB140_MOVE_WAIT || mv->type == IRB140_MOVE_FOURIER;
+    if (mv->max_speed != 0.0) {
+        if (plain || !(mv->max_speed > 0.0 && mv->max_speed <= 1.0))
+            return move_error(v, err, prog, n, i, IRB140_E_INVAL,
+                              "%s: speed max needs a MoveJ, MoveL, MoveC or Circle and a fraction in (0, 1]",
+                              seg->name);
+        seg->max_speed = mv->max_speed;
+        seg->pending = 1;
+        seg->T = provisional_time(m, seg);
+        return irb140_time_scaling_init(&seg->ts, IRB140_PROFILE_PULSE, seg->T, 0.0, 0.0);
+    }
     const double T = mv->type == IRB140_MOVE_WAIT ? mv->duration : segment_time(m, mv, seg);
     if (!(T > 0.0) || !isfinite(T))
         return move_error(v, err, prog, n, i, IRB140_E_INVAL,
                           "%s: needs a duration > 0 or a speed (and a path to move along)", seg->name);
-    const int plain = mv->type == IRB140_MOVE_WAIT || mv->type == IRB140_MOVE_FOURIER;
     rc = irb140_time_scaling_init(&seg->ts, plain ? IRB140_PROFILE_PULSE : mv->profile, T,
                                   plain ? 0.0 : mv->accel_fraction, plain ? 0.0 : mv->jerk_fraction);
     if (rc)
@@ -318,6 +339,7 @@ static int build_segments(const irb140_model *m, irb140_data *d, const irb140_pr
         for (int k = 0; k < 3; ++k) pose[k] = seg->p1[k];
         for (int k = 0; k < 4; ++k) pose[3 + k] = seg->quat1[k];
         t += seg->T;
+        tr->pending += seg->pending;
     }
     if (n == 0) {
         irb140_internal_set_error(err, IRB140_E_INVAL, "moves", "the program has no moves");
@@ -354,7 +376,7 @@ int irb140_trajectory_build(const irb140_model *m, const irb140_program *prog,
     int rc = start_joints(m, &d, prog, q, err);
     if (!rc) rc = build_segments(m, &d, prog, opt, q, &tr, v, err);
     if (rc) return rc;
-    tr.checked = 1;
+    tr.checked = tr.pending == 0;
     *out = tr;
     return IRB140_OK;
 }

@@ -28,6 +28,29 @@ int irb140_trajectory_segment_at(const irb140_trajectory *tr, double t, int hint
 #undef IN
 }
 
+/* Cartesian part of a MoveJ, MoveL, MoveC or Circle segment at path parameter s[0..2]. */
+static int path_cartesian(const irb140_segment *seg, const irb140_model *m, irb140_data *d,
+                          const double quat_prev[4], irb140_trajectory_point *out)
+{
+    if (seg->type == IRB140_MOVE_J) {
+        if (!m || !d) return IRB140_E_INVAL;
+        return irb140_internal_movej_eval(seg, m, d, out->s, quat_prev ? quat_prev : seg->quat0, out);
+    }
+    if (seg->type == IRB140_MOVE_L)
+        irb140_internal_line_eval(seg, out->s, out->pose, out->pose_d, out->pose_dd);
+    else
+        irb140_internal_arc_eval(seg, out->s, out->pose, out->pose_d, out->pose_dd);
+    double w[3], dw[3];
+    irb140_internal_slerp_eval(seg, out->s, out->pose + 3, out->pose_d + 3, out->pose_dd + 3, w, dw);
+    for (int i = 0; i < 3; ++i) {
+        out->twist[i] = out->pose_d[i];
+        out->twist[3 + i] = w[i];
+        out->accel[i] = out->pose_dd[i];
+        out->accel[3 + i] = dw[i];
+    }
+    return IRB140_OK;
+}
+
 /* Cartesian part of segment k at local time tau. */
 static int cartesian(const irb140_trajectory *tr, int k, const irb140_model *m, irb140_data *d,
                      double tau, const double quat_prev[4], irb140_trajectory_point *out)
@@ -54,37 +77,20 @@ static int cartesian(const irb140_trajectory *tr, int k, const irb140_model *m, 
         return irb140_internal_fourier_eval(seg, m, d, tau, quat_prev ? quat_prev : seg->quat0, out);
     }
     irb140_time_scaling_eval(&seg->ts, tau, out->s);
-    if (seg->type == IRB140_MOVE_J) {
-        if (!m || !d) return IRB140_E_INVAL;
-        return irb140_internal_movej_eval(seg, m, d, out->s, quat_prev ? quat_prev : seg->quat0, out);
-    }
-    if (seg->type == IRB140_MOVE_L)
-        irb140_internal_line_eval(seg, out->s, out->pose, out->pose_d, out->pose_dd);
-    else
-        irb140_internal_arc_eval(seg, out->s, out->pose, out->pose_d, out->pose_dd);
-    double w[3], dw[3];
-    irb140_internal_slerp_eval(seg, out->s, out->pose + 3, out->pose_d + 3, out->pose_dd + 3, w, dw);
-    for (int i = 0; i < 3; ++i) {
-        out->twist[i] = out->pose_d[i];
-        out->twist[3 + i] = w[i];
-        out->accel[i] = out->pose_dd[i];
-        out->accel[3 + i] = dw[i];
-    }
-    return IRB140_OK;
+    return path_cartesian(seg, m, d, quat_prev, out);
 }
 
-int irb140_internal_segment_sample(const irb140_trajectory *tr, int k, const irb140_model *m,
-                                   irb140_data *d, double tau, irb140_trajectory_cursor *cur,
-                                   irb140_trajectory_point *out)
+/* The joint reference of a Cartesian sample (IK seeded with the cursor, then the rates), and
+ * the cursor's update. */
+static int joint_reference(const irb140_trajectory *tr, int k, const irb140_model *m,
+                           irb140_data *d, irb140_trajectory_cursor *cur, irb140_trajectory_point *out)
 {
     const irb140_segment *seg = &tr->seg[k];
     const int have = cur && cur->valid;
-    int rc = cartesian(tr, k, m, d, tau, have ? cur->quat : seg->quat0, out);
-    if (rc) return rc;
     if (seg->type == IRB140_MOVE_L || seg->type == IRB140_MOVE_C || seg->type == IRB140_MOVE_CIRCLE) {
         irb140_transform T;
         irb140_transform_from_pose(out->pose, &T);
-        rc = irb140_ik_nearest(m, &T, have ? cur->q : seg->q0, out->q, 0);
+        int rc = irb140_ik_nearest(m, &T, have ? cur->q : seg->q0, out->q, 0);
         if (rc) return rc;
         rc = irb140_internal_joint_rates(m, d, out->q, out->twist, out->accel, &tr->dls, out->qd,
                                          out->qdd);
@@ -99,11 +105,63 @@ int irb140_internal_segment_sample(const irb140_trajectory *tr, int k, const irb
     return IRB140_OK;
 }
 
+int irb140_trajectory_path_sample(const irb140_trajectory *tr, const irb140_model *m,
+                                  irb140_data *d, int k, double s, double s_d, double s_dd,
+                                  irb140_trajectory_cursor *cur, irb140_trajectory_point *out)
+{
+    if (!tr || !m || !d || !out || !m->finalized || k < 0 || k >= tr->count) return IRB140_E_INVAL;
+    const irb140_segment *seg = &tr->seg[k];
+    if (seg->type == IRB140_MOVE_WAIT || seg->type == IRB140_MOVE_FOURIER) return IRB140_E_INVAL;
+    if (!isfinite(s) || !isfinite(s_d) || !isfinite(s_dd)) return IRB140_E_NONFINITE;
+    out->t = seg->t0;
+    out->segment = k;
+    out->s[0] = s;
+    out->s[1] = s_d;
+    out->s[2] = s_dd;
+    const int have = cur && cur->valid;
+    int rc = path_cartesian(seg, m, d, have ? cur->quat : seg->quat0, out);
+    if (rc) return rc;
+    return joint_reference(tr, k, m, d, cur, out);
+}
+
+int irb140_trajectory_set_table(irb140_trajectory *tr, int k, int n, const double *sd, const double *t)
+{
+    if (!tr || k < 0 || k >= tr->count) return IRB140_E_INVAL;
+    irb140_segment *seg = &tr->seg[k];
+    if (seg->type == IRB140_MOVE_WAIT || seg->type == IRB140_MOVE_FOURIER) return IRB140_E_INVAL;
+    int rc = irb140_time_scaling_table(&seg->ts, n, sd, t);
+    if (rc) return rc;
+    seg->T = seg->ts.T;
+    if (seg->pending) {
+        seg->pending = 0;
+        tr->pending--;
+    }
+    double t0 = seg->t0;
+    for (int j = k; j < tr->count; ++j) {
+        tr->seg[j].t0 = t0;
+        t0 += tr->seg[j].T;
+    }
+    tr->duration = t0;
+    tr->checked = 0;
+    return IRB140_OK;
+}
+
+int irb140_internal_segment_sample(const irb140_trajectory *tr, int k, const irb140_model *m,
+                                   irb140_data *d, double tau, irb140_trajectory_cursor *cur,
+                                   irb140_trajectory_point *out)
+{
+    const irb140_segment *seg = &tr->seg[k];
+    const int have = cur && cur->valid;
+    int rc = cartesian(tr, k, m, d, tau, have ? cur->quat : seg->quat0, out);
+    if (rc) return rc;
+    return joint_reference(tr, k, m, d, cur, out);
+}
+
 int irb140_trajectory_sample(const irb140_trajectory *tr, const irb140_model *m, irb140_data *d,
                              double t, irb140_trajectory_cursor *cur, irb140_trajectory_point *out)
 {
     if (!tr || !m || !d || !out || !m->finalized) return IRB140_E_INVAL;
-    if (!tr->checked || tr->count <= 0) return IRB140_E_STATE;
+    if (!tr->checked || tr->pending || tr->count <= 0) return IRB140_E_STATE;
     if (!isfinite(t)) return IRB140_E_NONFINITE;
     const int k = irb140_trajectory_segment_at(tr, t, cur && cur->valid ? cur->segment : 0);
     return irb140_internal_segment_sample(tr, k, m, d, t - tr->seg[k].t0, cur, out);
@@ -183,6 +241,7 @@ int irb140_internal_march(const irb140_trajectory *tr, int k, const irb140_model
 {
     const irb140_segment *seg = &tr->seg[k];
     const int n = m->dof;
+    if (seg->pending) lscale = INFINITY; /* provisional timing: geometry only (trajectory.h) */
     irb140_trajectory_cursor cur;
     cur.valid = 1;
     cur.segment = k;

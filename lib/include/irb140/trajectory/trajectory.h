@@ -18,6 +18,12 @@
  *   IRB140_PROFILE_TRAPEZOID  ta = f·T (f = accel_fraction, default 1/3), tj = 0.
  *   IRB140_PROFILE_JERK       ta = f·T (default 1/2), tj = g·ta (g = jerk_fraction, default 1/2):
  *                             continuous s̈, bounded jerk (double-S).
+ *   IRB140_PROFILE_TABLE      a tabulated profile on the grid s_i = i/n (i = 0..n): ṡ_i at s_i
+ *                             reached at time t_i, s̈ constant on [s_i, s_{i+1}]:
+ *                               u_i = (ṡ_{i+1}² − ṡ_i²)/(2/n),  t_{i+1} − t_i = 2/(n(ṡ_i + ṡ_{i+1})),
+ *                               s = s_i + ṡ_i·τ' + u_i·τ'²/2, ṡ = ṡ_i + u_i·τ', τ' = τ − t_i.
+ *                             The arrays are the caller's (a time-optimal profile of the timing
+ *                             layer, timing.h) and must outlive every use of the trajectory.
  * s̈ is right-continuous: at a switching instant the value after the switch is returned.
  *
  * Paths (all in {S_0}, m, rad):
@@ -73,7 +79,8 @@ extern "C" {
 typedef enum irb140_profile {
     IRB140_PROFILE_PULSE = 0,     /**< bang-bang acceleration (thesis)   */
     IRB140_PROFILE_TRAPEZOID = 1, /**< trapezoidal velocity              */
-    IRB140_PROFILE_JERK = 2       /**< jerk-limited double-S             */
+    IRB140_PROFILE_JERK = 2,      /**< jerk-limited double-S             */
+    IRB140_PROFILE_TABLE = 3      /**< tabulated ṡ(s) (time-optimal, timing.h) */
 } irb140_profile;
 
 /** A time scaling s(τ) on [0, T]; fill with irb140_time_scaling_init(). */
@@ -84,6 +91,9 @@ typedef struct irb140_time_scaling {
     double v;  /**< 1/s, cruise (peak) ṡ              */
     double a;  /**< 1/s², peak s̈                      */
     double j;  /**< 1/s³, jerk during ramps (0: none) */
+    int table_n;             /**< TABLE: grid intervals n (0: not a table)          */
+    const double *table_sd;  /**< TABLE: ṡ_i, n + 1 values, 1/s (caller-owned)        */
+    const double *table_t;   /**< TABLE: t_i, n + 1 values, s; t_0 = 0, t_n = T         */
 } irb140_time_scaling;
 
 /**
@@ -93,6 +103,13 @@ typedef struct irb140_time_scaling {
  */
 int irb140_time_scaling_init(irb140_time_scaling *ts, int profile, double T,
                              double accel_fraction, double jerk_fraction);
+
+/**
+ * Set up a tabulated profile (IRB140_PROFILE_TABLE) from ṡ at n + 1 grid points and the
+ * times t_i; keeps the pointers. Returns 0 or IRB140_E_INVAL (n < 1, a NULL array, ṡ < 0 or
+ * not finite, times not increasing from t_0 = 0).
+ */
+int irb140_time_scaling_table(irb140_time_scaling *ts, int n, const double *sd, const double *t);
 
 /** Peak ṡ·T of a profile (2 for the pulse): T = factor·L/v_max for a path of length L. */
 double irb140_time_scaling_peak_factor(int profile, double accel_fraction, double jerk_fraction);
@@ -156,6 +173,9 @@ typedef struct irb140_move {
     int profile;                 /**< irb140_profile                                     */
     double accel_fraction;       /**< 0 = profile default                                */
     double jerk_fraction;        /**< 0 = profile default                                */
+    double max_speed;            /**< `speed: max` (1) or `speed: 80 %` (0.8): fraction f of
+                                      the time-optimal profile, (0, 1]; 0 = not time-optimal.
+                                      The build leaves such a segment pending (below).      */
     irb140_fourier fourier;      /**< Fourier: the series (duration = periods/frequency) */
 } irb140_move;
 
@@ -201,6 +221,8 @@ typedef struct irb140_segment {
     double length;                 /**< TCP path length, m                   */
     double q0[IRB140_MAX_DOF];     /**< rad, joints at the start             */
     double q1[IRB140_MAX_DOF];     /**< rad, joints at the end               */
+    double max_speed;              /**< the move's max_speed (0: not time-optimal) */
+    int pending;                   /**< 1: time-optimal timing not yet installed  */
     irb140_fourier fourier;        /**< Fourier segments: the series (from q0) */
 } irb140_segment;
 
@@ -210,6 +232,7 @@ typedef struct irb140_trajectory {
     double duration;                             /**< s, end of the last segment      */
     irb140_dls_options dls;                      /**< damping of the joint reference  */
     int checked;                                 /**< set by a successful build/check */
+    int pending;                                 /**< segments awaiting a timing table */
     irb140_segment seg[IRB140_TRAJECTORY_MAX_SEGMENTS];
 } irb140_trajectory;
 
@@ -253,6 +276,23 @@ typedef struct irb140_trajectory_violation {
 int irb140_trajectory_build(const irb140_model *model, const irb140_program *prog,
                             const irb140_trajectory_options *opt, irb140_trajectory *out,
                             irb140_trajectory_violation *viol, irb140_error *err);
+
+/*
+ * Time-optimal moves (max_speed > 0). The build cannot time them (it knows no dynamics): it
+ * gives each one a slow provisional timing, checks only its geometry (reach, joint range and
+ * branch continuity, not q̇/q̈) and leaves it pending; a trajectory with pending segments is
+ * not checked and cannot be sampled. The timing layer (irb140_timing_apply(), timing.h)
+ * computes the profiles, installs them with irb140_trajectory_set_table() and re-checks.
+ */
+
+/**
+ * Install a tabulated profile (irb140_time_scaling_table()) on segment k: its duration
+ * becomes t[n], the later segments' start times move, the trajectory's `checked` is cleared
+ * (run irb140_trajectory_check()) and the segment is no longer pending.
+ * Returns 0, IRB140_E_INVAL (bad k, a WaitTime or Fourier segment, a bad table).
+ */
+int irb140_trajectory_set_table(irb140_trajectory *traj, int k, int n, const double *sd,
+                                const double *t);
 
 /**
  * Re-check a built trajectory against `model`'s limits (e.g. another model); on success sets
@@ -311,6 +351,17 @@ int irb140_trajectory_sample(const irb140_trajectory *traj, const irb140_model *
 int irb140_trajectory_cartesian(const irb140_trajectory *traj, const irb140_model *model,
                                 irb140_data *data, double t, const double quat_prev[4],
                                 irb140_trajectory_point *out);
+
+/**
+ * The reference of segment k at path parameter s ∈ [0, 1] moving at ṡ = s_d, s̈ = s_dd, as
+ * irb140_trajectory_sample() computes it (IK seeded with `cur`, may be NULL): with s_d = 1,
+ * s_dd = 0 the outputs qd and qdd are the path derivatives q'(s) and q''(s). Works on a
+ * built trajectory whether checked or pending. Not for WaitTime or Fourier segments.
+ * Returns 0, IRB140_E_INVAL, IRB140_E_NONFINITE or an IK code.
+ */
+int irb140_trajectory_path_sample(const irb140_trajectory *traj, const irb140_model *model,
+                                  irb140_data *data, int k, double s, double s_d, double s_dd,
+                                  irb140_trajectory_cursor *cur, irb140_trajectory_point *out);
 
 #ifdef __cplusplus
 }

@@ -78,3 +78,18 @@ add_test(NAME canopen_python
   COMMAND ${PROJECT_BINARY_DIR}/venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/canopen/test_python_canopen.py
           --dump $<TARGET_FILE:irb140-canopen-dump>)
 set_tests_properties(canopen_python PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 120 LABELS system)
+
+# The timing layer against toppra (PyPI, in the build's venv: scripts/requirements.txt):
+# irb140-topp-export writes each time-optimal move's sampled joint path, limits and profile,
+# toppra parameterises the same path on the same grid under the same limits (torques from
+# Pinocchio), and the durations must agree within 1 % (tests/timing/test_toppra.py).
+add_executable(irb140-topp-export timing/topp_export.c)
+target_link_libraries(irb140-topp-export PRIVATE irb140 m)
+target_compile_definitions(irb140-topp-export PRIVATE _POSIX_C_SOURCE=200809L)
+add_test(NAME timing_toppra
+  COMMAND ${PROJECT_BINARY_DIR}/venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/timing/test_toppra.py
+          --export $<TARGET_FILE:irb140-topp-export>
+          ${PROJECT_SOURCE_DIR}/trajectories/thesis_max.yaml ${PROJECT_SOURCE_DIR}/trajectories/rapid_max.yaml)
+set_tests_properties(timing_toppra PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 600
+  LABELS "python"
+  ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;IRB140_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")

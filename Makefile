@@ -4,7 +4,7 @@ BUILD_ASAN ?= build-asan
 JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_ARGS ?=
 
-.PHONY: all deps configure build run demo-kin identify test test-asan bench bench-pinocchio bench-python bench-rt bench-all clean
+.PHONY: all deps configure build run demo-kin identify test test-asan bench bench-pinocchio bench-python bench-topp bench-rt bench-all clean
 
 all: build
 
@@ -56,12 +56,16 @@ bench-python: build
 	PYTHONPATH=$(BUILD)/python taskset -c 0 $(BUILD)/venv/bin/python bench/bench_python.py --build $(BUILD)
 	PYTHONPATH=$(BUILD)/python $(BUILD)/venv/bin/python bench/bench_python.py --build $(BUILD) --sweep-only
 
+# time-optimal parameterisation: the library against toppra, seconds per path (CPU 0)
+bench-topp: build
+	PYTHONPATH=$(BUILD)/python taskset -c 0 $(BUILD)/venv/bin/python bench/bench_topp.py --build $(BUILD)
+
 # the executive against cyclictest, plant, simulator, gain search, bus load (BENCH_RT_ARGS="-d 60 -k 3")
 BENCH_RT_ARGS ?=
 bench-rt: build
 	scripts/bench-rt.sh -b $(BUILD) $(BENCH_RT_ARGS)
 
-bench-all: bench bench-pinocchio bench-python bench-rt
+bench-all: bench bench-pinocchio bench-python bench-topp bench-rt
 
 clean:
 	rm -rf $(BUILD) $(BUILD_ASAN)

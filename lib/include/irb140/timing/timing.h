@@ -25,8 +25,9 @@
  * [s_i, s_{i+1}], x_{i+1} = x_i + 2u_i/N). Backward pass: the controllable sets
  * K_N = {0}, K_i = {x >= 0 : some u meets the constraints at s_i and x + 2u/N ∈ K_{i+1}},
  * each an interval [lo_i, hi_i], the projection of a polygon in (u, x) onto x, computed exactly
- * by Fourier–Motzkin elimination of u (every pair of a lower and an upper bound on u gives one
- * linear bound on x): no LP library. Forward pass: x_0 = 0, then at each step the largest u
+ * without an LP library: the x where the least upper bound on u meets the greatest lower one
+ * (a concave piecewise-linear gap, Newton's method from each end; Fourier–Motzkin elimination of
+ * u, every pair of bounds, as the fallback). Forward pass: x_0 = 0, then at each step the largest u
  * that meets the constraints at s_i and keeps x_{i+1} in K_{i+1} (greedy, time-optimal on the
  * grid, Pham & Pham Theorem 1). Between grid points the constraints are not imposed; the
  * solver runs on limits scaled by (1 − margin) (default 1 %) and irb140_timing_apply()

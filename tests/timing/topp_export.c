@@ -6,7 +6,8 @@
  *
  * For every time-optimal segment: the sampled joint path at the grid s_i = i/N (q, q', q''
  * from irb140_timing_path_rows()), the limits the solver used ((1 − M)·the model's), the
- * solver's ṡ_i and duration at f = 1 (TOPP-RA, interpolation), and the seconds one
+ * solver's ṡ_i and duration at f = 1 (TOPP-RA, interpolation), its limit curves (the maximum
+ * velocity curve and the top of the controllable sets, as ṡ), and the seconds one
  * parameterisation takes (rows + solve, the fastest of K runs; CLOCK_MONOTONIC). Then the
  * whole program timed by irb140_timing_apply() and verified (trajectory checker, RNEA torque):
  * "verified", its duration and peak torques. Reference model (the thesis' robot).
@@ -51,11 +52,12 @@ static int segment(const irb140_model *m, irb140_data *d, const irb140_trajector
     irb140_topp_row *row = (irb140_topp_row *)mem;
     double *xmax = mem + (size_t)(n + 1) * IRB140_TIMING_ROWS * 4, *x = xmax + (n + 1);
     double *u = x + (n + 1), *sd = u + n, *t = sd + (n + 1), *path = t + (n + 1);
+    double *klo = path + (size_t)(n + 1) * 3 * m->dof, *khi = klo + (n + 1);
     double best = INFINITY;
     for (int r = 0; r < repeat; ++r) {
         const double t0 = now();
         int rc = irb140_timing_path_rows(m, d, tr, k, n, scale, row, xmax, r == 0 ? path : 0);
-        if (!rc) rc = irb140_topp_solve(n, 1.0 / n, IRB140_TIMING_ROWS, row, 1, xmax, 0, sd, t, x, u, 0);
+        if (!rc) rc = irb140_topp_solve(n, 1.0 / n, IRB140_TIMING_ROWS, row, 1, xmax, 0, klo, khi, x, u, 0);
         if (rc) return rc;
         best = fmin(best, now() - t0);
     }
@@ -64,6 +66,15 @@ static int segment(const irb140_model *m, irb140_data *d, const irb140_trajector
     printf("%s{\"name\": \"%s\", \"type\": %d, \"grid\": %d, \"duration\": %.17g, \"seconds\": %.9g,\n  ",
            first ? "" : ",\n ", tr->seg[k].name, tr->seg[k].type, n, t[n], best);
     print_array("sd", sd, n + 1, 1, 0);
+    printf(",\n  ");
+    /* the limit curves: the maximum velocity curve and the controllable sets' top, as ṡ */
+    for (int i = 0; i <= n; ++i) {
+        klo[i] = sqrt(fmax(0.0, irb140_topp_mvc(IRB140_TIMING_ROWS, row + (size_t)i * IRB140_TIMING_ROWS, xmax[i])));
+        khi[i] = sqrt(fmax(0.0, khi[i]));
+    }
+    print_array("sd_mvc", klo, n + 1, 1, 0);
+    printf(",\n  ");
+    print_array("sd_controllable", khi, n + 1, 1, 0);
     printf(",\n  ");
     print_path("q", path, n, m->dof, 0);
     printf(",\n  ");
@@ -143,7 +154,7 @@ int main(int argc, char **argv)
         return 1;
     }
     const double scale = 1.0 - margin;
-    double *mem = malloc(((size_t)(n + 1) * (IRB140_TIMING_ROWS * 4 + 5 + 3 * IRB140_MAX_DOF)) * sizeof *mem);
+    double *mem = malloc(((size_t)(n + 1) * (IRB140_TIMING_ROWS * 4 + 7 + 3 * IRB140_MAX_DOF)) * sizeof *mem);
     printf("{\"program\": \"%s\", \"dof\": %d,\n", file, m.dof);
     limits(&m, scale);
     printf("\"segments\": [");

@@ -7,7 +7,9 @@ sampled at the grid by IK and differential IK, the constraint rows by RNEA, the 
 passes) and reports the fastest run. toppra: the constraints (velocity, acceleration,
 torque by Pinocchio's RNEA) built on the exported joint path and compute_parameterization()
 on the same grid, the fastest of R runs. The path's sampling is in the library's time and not
-in toppra's. Goal: the library >= 20x faster. Not a test (docs/performance.md: run alone).
+in toppra's (toppra is given the sampled path): the last column compares like with like,
+the library's time without its path sampling (timed separately, the same IK and rates).
+Goal: the library >= 20x faster. Not a test (docs/performance.md: run alone).
 
 Usage: bench_topp.py --build BUILD [--grid N] [--rounds R] [PROGRAM.yaml...]
 (`make bench-topp`; default programs: trajectories/thesis_max.yaml, rapid_max.yaml)
@@ -39,8 +41,9 @@ def main():
     export = os.path.join(args.build, "tests", "irb140-topp-export")
     pm, _ = pinocchio_of(irb140.Model.reference())
     print(f"grid {args.grid}, fastest of {args.rounds} runs, seconds per path")
-    print(f"{'program':<18} {'move':<14} {'library ms':>11} {'toppra ms':>10} {'ratio':>7}")
-    ratios = []
+    print(f"{'program':<18} {'move':<14} {'library ms':>11} {'toppra ms':>10} {'ratio':>7} "
+          f"{'lib w/o path ms':>16} {'ratio':>7}")
+    ratios, like = [], []
     for prog in args.programs:
         out = subprocess.run([export, prog, "--grid", str(args.grid), "--repeat", str(args.rounds)],
                              check=True, capture_output=True, text=True)
@@ -52,11 +55,13 @@ def main():
                 toppra_profile(seg, data, pm)
                 best = min(best, time.perf_counter() - t0)
             ratios.append(best / seg["seconds"])
+            own = max(seg["seconds"] - seg["seconds_path"], 1e-9)
+            like.append(best / own)
             print(f"{os.path.basename(prog):<18} {seg['name']:<14} {1e3 * seg['seconds']:11.3f} "
-                  f"{1e3 * best:10.3f} {ratios[-1]:7.1f}")
-    ratios.sort()
-    print(f"ratio toppra/library: min {ratios[0]:.1f}, median {ratios[len(ratios) // 2]:.1f} "
-          f"(goal >= 20)")
+                  f"{1e3 * best:10.3f} {ratios[-1]:7.1f} {1e3 * own:16.3f} {like[-1]:7.1f}")
+    for name, r in (("whole", ratios), ("without the path's sampling", like)):
+        r.sort()
+        print(f"ratio toppra/library, {name}: min {r[0]:.1f}, median {r[len(r) // 2]:.1f} (goal >= 20)")
 
 
 if __name__ == "__main__":

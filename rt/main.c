@@ -72,6 +72,8 @@ static int load_setup(const rt_options *o, setup *s)
         print_error("program check", &err);
         return -1;
     }
+    /* `speed: max` moves: timed now (setup), or the program is refused before it starts */
+    if (cli_time_optimal("irb140-rt", &s->model, &s->traj)) return -1;
     irb140_controller_config_ctc(&s->cfg[IRB140_CTRL_CTC], &s->model, o->omega);
     irb140_controller_config_pid_thesis(&s->cfg[IRB140_CTRL_PID], &s->model);
     irb140_controller_config_pdg(&s->cfg[IRB140_CTRL_PDG], &s->model, NULL, NULL);

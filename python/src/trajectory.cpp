@@ -81,6 +81,15 @@ Trajectory build(const Model &model, const Program &prog, double check_dt, bool 
     irb140_error err{};
     if (int rc = irb140_trajectory_build(&model.m, &prog.p, &opt, &r.t, &viol, &err))
         fail_detail(rc, "irb140.Trajectory", err);
+    if (r.t.pending > 0) {  // `speed: max` moves: time them, or refuse the program
+        const int grid = 400;
+        r.timing = std::make_shared<std::vector<double>>(irb140_timing_workspace_doubles(grid, r.t.pending));
+        irb140_timing_workspace ws;
+        irb140_data_init(&r.data.d);
+        int rc = irb140_timing_workspace_init(&ws, r.timing->data(), r.timing->size(), grid, r.t.pending);
+        if (!rc) rc = irb140_timing_apply(&model.m, &r.data.d, &r.t, nullptr, &ws, &viol, &err);
+        if (rc) fail_detail(rc, "irb140.Trajectory", err);
+    }
     return r;
 }
 

@@ -1,5 +1,7 @@
 // The wrapped program and trajectory (shared by the simulation's bindings).
 #pragma once
+#include <memory>
+#include <vector>
 #include "common.hpp"
 
 namespace irb140py {
@@ -12,6 +14,9 @@ struct Trajectory {
     irb140_trajectory t;
     Model model;  // the model it was built with (the reference's)
     Data data;    // sampling workspace
+    // the time-optimal profiles of `speed: max` moves (timing.h): t's segments point into it,
+    // shared by every copy of this trajectory
+    std::shared_ptr<std::vector<double>> timing;
 };
 
 struct Controller {

@@ -7,8 +7,9 @@
  * For every time-optimal segment: the sampled joint path at the grid s_i = i/N (q, q', q''
  * from irb140_timing_path_rows()), the limits the solver used ((1 − M)·the model's), the
  * solver's ṡ_i and duration at f = 1 (TOPP-RA, interpolation), its limit curves (the maximum
- * velocity curve and the top of the controllable sets, as ṡ), and the seconds one
- * parameterisation takes (rows + solve, the fastest of K runs; CLOCK_MONOTONIC). Then the
+ * velocity curve and the top of the controllable sets, as ṡ), the seconds one
+ * parameterisation takes (rows + solve, the fastest of K runs; CLOCK_MONOTONIC) and the
+ * seconds of its path sampling alone (IK and rates at the grid points, fastest of K). Then the
  * whole program timed by irb140_timing_apply() and verified (trajectory checker, RNEA torque):
  * "verified", its duration and peak torques. Reference model (the thesis' robot).
  */
@@ -61,10 +62,22 @@ static int segment(const irb140_model *m, irb140_data *d, const irb140_trajector
         if (rc) return rc;
         best = fmin(best, now() - t0);
     }
+    /* the path's sampling alone (IK, rates), the part toppra is given ready-made */
+    double best_path = INFINITY;
+    for (int r = 0; r < repeat; ++r) {
+        irb140_trajectory_cursor cur;
+        irb140_trajectory_point p;
+        irb140_trajectory_cursor_reset(&cur);
+        const double t0 = now();
+        for (int i = 0; i <= n; ++i)
+            if (irb140_trajectory_path_sample(tr, m, d, k, (double)i / n, 1.0, 0.0, &cur, &p)) return -1;
+        best_path = fmin(best_path, now() - t0);
+    }
     int rc = irb140_topp_times(n, 1.0 / n, x, sd, t);
     if (rc) return rc;
-    printf("%s{\"name\": \"%s\", \"type\": %d, \"grid\": %d, \"duration\": %.17g, \"seconds\": %.9g,\n  ",
-           first ? "" : ",\n ", tr->seg[k].name, tr->seg[k].type, n, t[n], best);
+    printf("%s{\"name\": \"%s\", \"type\": %d, \"grid\": %d, \"duration\": %.17g, \"seconds\": %.9g, "
+           "\"seconds_path\": %.9g,\n  ", first ? "" : ",\n ", tr->seg[k].name, tr->seg[k].type, n, t[n], best,
+           best_path);
     print_array("sd", sd, n + 1, 1, 0);
     printf(",\n  ");
     /* the limit curves: the maximum velocity curve and the controllable sets' top, as ṡ */

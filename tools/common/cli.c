@@ -1,6 +1,7 @@
 /* Shared pieces of the command-line programs (cli.h). */
 #include <errno.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include "cli.h"
@@ -17,6 +18,28 @@ int cli_load_model(const char *program, const char *path, irb140_model *model)
         char msg[800];
         irb140_error_format(&err, msg, sizeof msg);
         fprintf(stderr, "%s: cannot load model '%s': %s\n", program, path, msg);
+    }
+    return rc;
+}
+
+int cli_time_optimal(const char *program, const irb140_model *model, irb140_trajectory *traj)
+{
+    if (traj->pending == 0) return 0;
+    const int grid = 400;
+    const size_t len = irb140_timing_workspace_doubles(grid, traj->pending);
+    irb140_timing_workspace ws;
+    irb140_data d;
+    irb140_error err;
+    memset(&err, 0, sizeof err);
+    irb140_data_init(&d);
+    double *mem = malloc(len * sizeof *mem); /* kept: the trajectory points into it */
+    int rc = mem ? irb140_timing_workspace_init(&ws, mem, len, grid, traj->pending) : IRB140_E_NOMEM;
+    if (!rc) rc = irb140_timing_apply(model, &d, traj, 0, &ws, 0, &err);
+    if (rc) {
+        char msg[800];
+        irb140_error_format(&err, msg, sizeof msg);
+        fprintf(stderr, "%s: time-optimal move refused: %s\n", program, msg[0] ? msg : irb140_strerror(rc));
+        free(mem);
     }
     return rc;
 }

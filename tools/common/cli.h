@@ -10,12 +10,21 @@
 #include <stdint.h>
 #include "irb140/model/model.h"
 #include "irb140/drive/drive.h"
+#include "irb140/timing/timing.h"
 
 /*
  * Load the model file at path (NULL: the built-in reference model). On failure prints
  * "program: cannot load model 'path': <reason>" and returns the library's error code.
  */
 int cli_load_model(const char *program, const char *path, irb140_model *model);
+
+/*
+ * Time the `speed: max` / percentage moves of a built trajectory (timing.h, grid 400 per move)
+ * for `model`, when it has any: the workspace is allocated here, during setup, and kept for
+ * the process's life (the trajectory samples its tables). On a refusal prints
+ * "program: time-optimal move refused: <move, joint, instant, limit>" and returns the code.
+ */
+int cli_time_optimal(const char *program, const irb140_model *model, irb140_trajectory *traj);
 
 /* Load profile `name` of the drive file at path, printing like cli_load_model on failure. */
 int cli_load_drive_profile(const char *program, const char *path, const char *name,

@@ -127,31 +127,6 @@ static int parse_args(int argc, char **argv, sim_args *a)
     return -1;
 }
 
-/* The moves at `speed: max` or a percentage (timing.h): their time-optimal profiles under the
- * controller model's limits, on a grid of 400 per move; the workspace (allocated here, during
- * setup) holds the profiles the trajectory samples and lives as long as the process. 0 or 1. */
-static int time_optimal(sim_setup *s)
-{
-    if (s->traj.pending == 0) return 0;
-    const int grid = 400;
-    const size_t len = irb140_timing_workspace_doubles(grid, s->traj.pending);
-    static irb140_timing_workspace ws;
-    static irb140_data d;
-    double *mem = malloc(len * sizeof *mem);
-    irb140_error err;
-    memset(&err, 0, sizeof err);
-    irb140_data_init(&d);
-    int rc = mem ? irb140_timing_workspace_init(&ws, mem, len, grid, s->traj.pending) : IRB140_E_NOMEM;
-    if (!rc) rc = irb140_timing_apply(&s->ctrl, &d, &s->traj, 0, &ws, 0, &err);
-    if (rc) {
-        char buf[700];
-        irb140_error_format(&err, buf, sizeof buf);
-        fprintf(stderr, "irb140-sim: time-optimal move refused: %s\n", buf);
-        return 1;
-    }
-    return 0;
-}
-
 /* The program file (NULL: the built-in thesis program), checked and built into s->traj. 0 or 1. */
 static int build_trajectory(const sim_args *a, sim_setup *s)
 {
@@ -177,7 +152,8 @@ static int build_trajectory(const sim_args *a, sim_setup *s)
         fprintf(stderr, "irb140-sim: trajectory check failed: %s\n", buf);
         return 1;
     }
-    return time_optimal(s);
+    /* `speed: max` moves: timed for the controller's model, or refused before the run */
+    return cli_time_optimal("irb140-sim", &s->ctrl, &s->traj) ? 1 : 0;
 }
 
 /* Models, trajectory, controller and simulation options. 0, 1 (load or check) or 2 (usage). */

@@ -195,7 +195,11 @@ void bind_trajectory(nb::module_ &m)
              "quaternion-sign continuity): t, segment, s (s, ṡ, s̈), pose [x y z a b c d] and its derivatives "
              "pose_d, pose_dd, twist [v; ω], accel, q [rad], qd [rad/s], qdd [rad/s²].")
         .def("__getstate__", [](const Trajectory &s) {
-            return nb::make_tuple(nb::bytes((const char *)&s.t, sizeof s.t), nb::bytes((const char *)&s.model.m, sizeof s.model.m));
+            // the time-optimal tables travel too, with the base address their pointers refer to
+            const double *base = s.timing ? s.timing->data() : nullptr;
+            const size_t n = s.timing ? s.timing->size() * sizeof(double) : 0;
+            return nb::make_tuple(nb::bytes((const char *)&s.t, sizeof s.t), nb::bytes((const char *)&s.model.m, sizeof s.model.m),
+                                  nb::bytes((const char *)base, n), (uint64_t)(uintptr_t)base);
         })
         .def("__setstate__", [](Trajectory &s, nb::tuple st) {
             nb::bytes t = nb::cast<nb::bytes>(st[0]), mm = nb::cast<nb::bytes>(st[1]);
@@ -204,6 +208,20 @@ void bind_trajectory(nb::module_ &m)
             new (&s) Trajectory();
             std::memcpy(&s.t, t.c_str(), sizeof s.t);
             std::memcpy(&s.model.m, mm.c_str(), sizeof s.model.m);
+            irb140_data_init(&s.data.d);
+            if (st.size() < 4) return;
+            nb::bytes tb = nb::cast<nb::bytes>(st[2]);
+            if (tb.size() == 0) return;
+            s.timing = std::make_shared<std::vector<double>>(tb.size() / sizeof(double));
+            std::memcpy(s.timing->data(), tb.c_str(), tb.size());
+            const uintptr_t old = (uintptr_t)nb::cast<uint64_t>(st[3]);
+            const auto moved = [&](const double *p) { return s.timing->data() + ((uintptr_t)p - old) / sizeof(double); };
+            for (int k = 0; k < s.t.count; ++k) {
+                irb140_time_scaling &ts = s.t.seg[k].ts;
+                if (ts.table_n <= 0) continue;
+                ts.table_sd = moved(ts.table_sd);
+                ts.table_t = moved(ts.table_t);
+            }
         });
 }
 

@@ -72,6 +72,22 @@ def test_pickle_round_trips(model):
     assert again.duration == traj.duration and np.array_equal(again.sample(3.3)["q"], traj.sample(3.3)["q"])
 
 
+def test_time_optimal_trajectory_pickles_with_its_profiles(model, source_dir):
+    """`speed: max` moves carry tables (timing.h) the segments point into: a pickled copy,
+    sampled after the original is gone, gives the same reference; each move stops at rest."""
+    prog = irb140.Program.load(os.path.join(source_dir, "trajectories", "thesis_max.yaml"))
+    traj = irb140.Trajectory(model, prog)
+    assert traj.duration < 20.0 / 3.0  # the thesis' 20 s, 2 s per move, at the arm's limits
+    t = np.linspace(0.0, traj.duration, 997)
+    ref = traj.sample(t)["q"]
+    data = pickle.dumps(traj)
+    del traj
+    again = pickle.loads(data)
+    assert np.array_equal(again.sample(t)["q"], ref)
+    ends = np.array([s["t0"] + s["T"] for s in again.segments]) * (1.0 - 1e-12)
+    assert np.allclose(again.sample(ends)["qd"], 0.0, atol=1e-3)
+
+
 def test_model_dict_and_file_round_trip(model, tmp_path):
     path = str(tmp_path / "m.yaml")
     model.save(path)

@@ -188,7 +188,7 @@ static void test_refused(void **state)
     double *mem = workspace(&ws, 200, 1);
     irb140_trajectory_violation v;
     irb140_error err;
-    assert_int_equal(irb140_timing_apply(&m, &data, &tr, 0, &ws, &v, &err), IRB140_E_UNREACHABLE);
+    assert_int_equal(irb140_timing_apply(&m, &data, &tr, 0, &ws, &v, &err), IRB140_E_JOINT_LIMIT);
     assert_int_equal(v.joint, 2);
     assert_string_equal(v.limit, "tau_max");
     assert_false(tr.checked);

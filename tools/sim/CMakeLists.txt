@@ -26,6 +26,14 @@ if(IRB140_BUILD_TESTS)
     add_test(NAME irb140-sim.search-pid COMMAND irb140-sim --search pid --grid 0.5:2:3 --jobs 1 --no-waits)
     set_tests_properties(irb140-sim.search irb140-sim.search-pid PROPERTIES LABELS "python" TIMEOUT 300)
   endif()
+  # `speed: max` programs (timing.h): timed and run; refused before the run, naming the joint
+  # and the limit, when joint 2's torque limit (40 N·m) is below gravity's on the path
+  add_test(NAME irb140-sim.speed-max COMMAND irb140-sim --program ${_traj}/rapid_max.yaml --quiet)
+  add_test(NAME irb140-sim.speed-max-refused COMMAND sh -c
+           "perl -pe 's/tau_max: 150/++$n == 2 ? \"tau_max: 40\" : $&/e' ${PROJECT_SOURCE_DIR}/models/irb140.yaml > weak-joint2.yaml && \
+            $<TARGET_FILE:irb140-sim> --program ${_traj}/thesis_max.yaml --model weak-joint2.yaml --quiet; echo \"exit $?\"")
+  set_tests_properties(irb140-sim.speed-max-refused PROPERTIES
+                       PASS_REGULAR_EXPRESSION "time-optimal move refused: .*joint 2: .*tau_max.*exit 1")
   add_test(NAME irb140-sim.bad-option COMMAND irb140-sim --frobnicate)
   add_test(NAME irb140-sim.missing-program COMMAND irb140-sim --program no/such/file.yaml)
   add_test(NAME irb140-sim.bad-omega COMMAND irb140-sim --omega -3)

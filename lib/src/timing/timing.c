@@ -91,10 +91,11 @@ static int no_profile(const irb140_model *m, const irb140_trajectory *tr, int k,
     for (int j = 0; j < m->dof; ++j) {
         const irb140_topp_row *w = &row[IRB140_MAX_DOF + j];
         if (w->lo > 0.0 || w->hi < 0.0)
-            return refuse(tr, k, IRB140_E_UNREACHABLE, s, j + 1, "tau_max", -(w->lo + w->hi) / 2.0,
-                          (w->hi - w->lo) / 2.0, v, err); /* c_j against the (scaled) limit */
+            /* c_j = −(lo + hi)/2 broke the solver's (1 − margin)·tau_max: name the model's limit */
+            return refuse(tr, k, IRB140_E_JOINT_LIMIT, s, j + 1, "tau_max", -(w->lo + w->hi) / 2.0,
+                          m->link[j].tau_max, v, err);
     }
-    return refuse(tr, k, IRB140_E_UNREACHABLE, s, 0, "qdd_max/tau_max", 0.0, 0.0, v, err);
+    return refuse(tr, k, IRB140_E_JOINT_LIMIT, s, 0, "qdd_max/tau_max", 0.0, 0.0, v, err);
 }
 
 /* TOPP of pending segment k into table j: rows, solve, fraction, times, table. */

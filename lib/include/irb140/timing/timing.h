@@ -139,9 +139,11 @@ int irb140_timing_workspace_init(irb140_timing_workspace *ws, double *mem, size_
  * by irb140_trajectory_check() (range, qd_max, qdd_max, branch) and by
  * irb140_timing_check_torque() (RNEA, tau_max). A move that cannot run within every limit is
  * refused: traj is left not checked, `viol` and `err` name the segment, the time, the joint
- * and the limit ("tau_max", "qd_max", …; for a path with no feasible profile the instant is the
- * provisional time of the grid point). Returns 0, IRB140_E_INVAL, IRB140_E_RANGE (workspace
- * too small), IRB140_E_UNREACHABLE (no profile), IRB140_E_JOINT_LIMIT (a velocity, acceleration or torque limit).
+ * and the limit ("tau_max", "qd_max", …; for a path with no feasible profile: the move's start
+ * time and the path parameter s of the first grid point without one, e.g. where gravity alone
+ * needs more than tau_max). Returns 0, IRB140_E_INVAL, IRB140_E_RANGE (workspace
+ * too small), IRB140_E_JOINT_LIMIT (no profile within the limits, or a velocity, acceleration
+ * or torque limit broken between grid points), an IK code (the path left its reach).
  */
 int irb140_timing_apply(const irb140_model *model, irb140_data *data, irb140_trajectory *traj,
                         const irb140_timing_options *opt, irb140_timing_workspace *ws,

@@ -23,6 +23,6 @@ int irb140_trajectory_check(const irb140_model *m, irb140_data *d, irb140_trajec
             return rc;
         }
     }
-    tr->checked = 1;
+    tr->checked = tr->pending == 0; /* a pending move's timing is not checked (trajectory.h) */
     return IRB140_OK;
 }

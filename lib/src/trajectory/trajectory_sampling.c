@@ -171,7 +171,7 @@ int irb140_trajectory_cartesian(const irb140_trajectory *tr, const irb140_model 
                                 double t, const double quat_prev[4], irb140_trajectory_point *out)
 {
     if (!tr || !out) return IRB140_E_INVAL;
-    if (!tr->checked || tr->count <= 0) return IRB140_E_STATE;
+    if (!tr->checked || tr->pending || tr->count <= 0) return IRB140_E_STATE;
     if (!isfinite(t)) return IRB140_E_NONFINITE;
     const int k = irb140_trajectory_segment_at(tr, t, 0);
     return cartesian(tr, k, m, d, t - tr->seg[k].t0, quat_prev, out);

@@ -296,7 +296,8 @@ int irb140_trajectory_set_table(irb140_trajectory *traj, int k, int n, const dou
 
 /**
  * Re-check a built trajectory against `model`'s limits (e.g. another model); on success sets
- * traj->checked, on failure clears it. Same checks and codes as irb140_trajectory_build().
+ * traj->checked (unless moves are still pending: their geometry only is checked), on failure
+ * clears it. Same checks and codes as irb140_trajectory_build().
  */
 int irb140_trajectory_check(const irb140_model *model, irb140_data *data,
                             irb140_trajectory *traj, double check_dt, double limit_scale,

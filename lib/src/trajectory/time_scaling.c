@@ -59,6 +59,8 @@ int irb140_time_scaling_init(irb140_time_scaling *ts, int profile, double T, dou
     ts->v = 1.0 / (T - ts->ta);
     ts->a = ts->v / (ts->ta - ts->tj);
     ts->j = ts->tj > 0.0 ? ts->a / ts->tj : 0.0;
+    ts->table_n = 0; /* not a table (a caller's struct may hold anything) */
+    ts->table_sd = ts->table_t = 0;
     return IRB140_OK;
 }
 

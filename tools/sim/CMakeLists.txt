@@ -31,9 +31,8 @@ if(IRB140_BUILD_TESTS)
   add_test(NAME irb140-sim.speed-max COMMAND irb140-sim --program ${_traj}/rapid_max.yaml --quiet)
   add_test(NAME irb140-sim.speed-max-refused COMMAND sh -c
            "perl -pe 's/tau_max: 150/++$n == 2 ? \"tau_max: 40\" : $&/e' ${PROJECT_SOURCE_DIR}/models/irb140.yaml > weak-joint2.yaml && \
-            $<TARGET_FILE:irb140-sim> --program ${_traj}/thesis_max.yaml --model weak-joint2.yaml --quiet; echo \"exit $?\"")
-  set_tests_properties(irb140-sim.speed-max-refused PROPERTIES
-                       PASS_REGULAR_EXPRESSION "time-optimal move refused: .*joint 2: .*tau_max.*exit 1")
+            { $<TARGET_FILE:irb140-sim> --program ${_traj}/thesis_max.yaml --model weak-joint2.yaml --quiet 2> refused.txt; \
+              test $? -eq 1; } && cat refused.txt && grep -q 'time-optimal move refused: .*joint 2: .*tau_max' refused.txt")
   add_test(NAME irb140-sim.bad-option COMMAND irb140-sim --frobnicate)
   add_test(NAME irb140-sim.missing-program COMMAND irb140-sim --program no/such/file.yaml)
   add_test(NAME irb140-sim.bad-omega COMMAND irb140-sim --omega -3)

@@ -152,7 +152,8 @@ static int build_trajectory(const sim_args *a, sim_setup *s)
         fprintf(stderr, "irb140-sim: trajectory check failed: %s\n", buf);
         return 1;
     }
-    return 0;
+    /* `speed: max` moves: timed for the controller's model, or refused before the run */
+    return cli_time_optimal("irb140-sim", &s->ctrl, &s->traj) ? 1 : 0;
 }
 
 /* Models, trajectory, controller and simulation options. 0, 1 (load or check) or 2 (usage). */

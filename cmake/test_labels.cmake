@@ -17,6 +17,11 @@ set(IRB140_SYSTEM_TESTS
   ident.synth-realistic ident.synth-realistic-val ident.identify-realistic ident.noise-floor-realistic
   python_pip_install irb140-sim.search irb140-sim.search-pid python_sweep)
 set(IRB140_REALTIME_TESTS plant_realtime rt_drops_root rt_cpu_placement)
+# The tests that install into the build's one venv (pip, each its requirement files): each is a
+# setup of every venv fixture, so that no test using the venv runs while pip rewrites it (a
+# test reading package metadata then died on a half-written dist-info).
+set(IRB140_VENV_SETUP_TESTS setup_venv setup_venv_pinocchio setup_venv_plots setup_venv_view)
+set(IRB140_VENV_FIXTURES python_venv venv_pinocchio venv_plots venv_view)
 
 # Labels the tests of the directory it is called in (CMake 3.25 sets test properties only there):
 # each CMakeLists.txt that adds tests defers a call to its end.
@@ -34,6 +39,9 @@ function(irb140_label_tests)
       set_tests_properties(${t} PROPERTIES RUN_SERIAL TRUE)
     elseif(NOT labels MATCHES "(^|;)(unit|system|realtime|vm)(;|$)")
       list(APPEND labels unit)
+    endif()
+    if(t IN_LIST IRB140_VENV_SETUP_TESTS)
+      set_tests_properties(${t} PROPERTIES FIXTURES_SETUP "${IRB140_VENV_FIXTURES}")
     endif()
     if(t MATCHES "^ident\\.")
       list(APPEND labels ident)

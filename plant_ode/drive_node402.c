@@ -14,6 +14,22 @@ static uint32_t mode_check(void *user, irb140_co_od *od, const irb140_co_entry *
                ? 0 : IRB140_CO_ABORT_INVALID_VALUE;
 }
 
+#define COMM_CYCLE_PERIOD 0x1006u
+
+/* 0x1006: the simulation steps one plant period per SYNC, so a drive takes only that cycle
+   (or 0, no SYNC period); another is refused with 0x06090030 and the reason printed. */
+static uint32_t cycle_check(void *user, irb140_co_od *od, const irb140_co_entry *e, const void *value, uint32_t len)
+{
+    (void)od, (void)len;
+    const plant402_drive *d = user;
+    if (e->index != COMM_CYCLE_PERIOD) return 0;
+    const uint32_t us = *(const uint32_t *)value, own = (uint32_t)(d->axis.period * 1e6 + 0.5);
+    if (us == 0 || us == own) return 0;
+    fprintf(stderr, "irb140-plant: node %u: refused 0x1006 = %u us: the plant steps %u us per SYNC (--rate %.0f)\n",
+            d->node.cfg.node_id, us, own, 1.0 / d->axis.period);
+    return IRB140_CO_ABORT_INVALID_VALUE;
+}
+
 static void pdo_default(struct irb140_co_node_pdo_default *d, const irb140_bus_pdo *p, int position)
 {
     d->transmission = p->transmission;
@@ -35,6 +51,7 @@ static void config_of(const plant402 *n, const plant402_drive *d, int joint, irb
     c->heartbeat_ms = b->heartbeat_ms;
     c->sync_period_us = 0; /* the master's --rate sets the cycle; no SYNC timeout here */
     c->sync_overflow = n->cfg.sync_counter_overflow;
+    c->sync_timeout_us = n->sync_timeout_us;
     for (int k = 0; k < n->cfg.drives.rpdo_count[b->mode] && k < IRB140_CO_NODE_PDOS; ++k)
         pdo_default(&c->rpdo[k], &b->rpdo[b->mode][k], d->position);
     for (int k = 0; k < b->tpdo_count && k < IRB140_CO_NODE_PDOS; ++k) pdo_default(&c->tpdo[k], &b->tpdo[k], d->position);
@@ -73,14 +90,18 @@ int plant402_drive_init(plant402 *n, int joint)
         return fprintf(stderr, "irb140-plant: drive %d: %s\n", joint + 1, why ? why : "node setup failed"), 1;
     const irb140_co_hook hook = {IRB140_402_MODES_OF_OPERATION, IRB140_402_MODES_OF_OPERATION, mode_check, NULL, NULL};
     irb140_co_od_add_hook(&d->node.od, &hook);
+    const irb140_co_hook cycle = {COMM_CYCLE_PERIOD, COMM_CYCLE_PERIOD, cycle_check, NULL, d};
+    irb140_co_od_add_hook(&d->node.od, &cycle);
     if (n->lockstep) d->node.monitor_floor_ms = PLANT402_LOCKSTEP_MONITOR_MIN_MS;
     return 0;
 }
 
-int plant402_init(plant402 *n, plant_sim *sim, const irb140_bus_config *cfg, int lockstep, double period, int verbose)
+int plant402_init(plant402 *n, plant_sim *sim, const irb140_bus_config *cfg, int lockstep, double period, int verbose,
+                  double sync_timeout_s)
 {
     memset(n, 0, sizeof *n);
     n->sim = sim, n->cfg = *cfg, n->lockstep = lockstep, n->period = period, n->verbose = verbose;
+    n->sync_timeout_us = (uint32_t)(sync_timeout_s * 1e6 + 0.5);
     n->dof = sim->model.dof;
     n->out = (irb140_co_node_out){n->frames, (int)(sizeof n->frames / sizeof n->frames[0]), 0, 0};
     for (int i = 0; i < n->dof; ++i)

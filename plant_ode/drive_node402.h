@@ -39,6 +39,7 @@ typedef struct plant402 {
     irb140_bus_config cfg;
     int lockstep, verbose, dof;
     double period;
+    uint32_t sync_timeout_us;   /* the drives' SYNC consumer timeout (0: 1.5 periods) */
     irb140_can_bus *bus[IRB140_BUS_MAX];
     int synced[IRB140_BUS_MAX]; /* lockstep: this cycle's SYNC came on the bus */
     plant402_drive drive[IRB140_MAX_DOF];
@@ -47,9 +48,10 @@ typedef struct plant402 {
     unsigned long long syncs, cycles, bad_frames, dropped;
 } plant402;
 
-/* The drives of sim per cfg (not yet on a bus). Returns 0, or 1 after printing why. */
+/* The drives of sim per cfg (not yet on a bus); sync_timeout_s: their SYNC consumer timeout
+   (0: CiA 301's 1.5 periods). Returns 0, or 1 after printing why. */
 int plant402_init(plant402 *n, plant_sim *sim, const irb140_bus_config *cfg, int lockstep, double period,
-                  int verbose);
+                  int verbose, double sync_timeout_s);
 /* One node's dictionary alone (for the EDS): joint `joint` of sim. */
 int plant402_drive_init(plant402 *n, int joint);
 /* Open every bus of the file. Returns 0, or 1 after printing why. */

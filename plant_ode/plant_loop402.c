@@ -102,7 +102,9 @@ int plant_loop402_run(plant_loop *p, volatile sig_atomic_t *stop)
     irb140_bus_config cfg;
     if (load_bus_file(p, &cfg)) return 1;
     plant402 *n = &g_net;
-    if (plant402_init(n, &p->sim, &cfg, p->opt.lockstep, p->node.period, p->opt.verbose) || plant402_open(n)) return 1;
+    if (plant402_init(n, &p->sim, &cfg, p->opt.lockstep, p->node.period, p->opt.verbose, p->opt.sync_timeout_ms * 1e-3) ||
+        plant402_open(n))
+        return 1;
     for (int b = 0; b < cfg.bus_count; ++b)
         fprintf(stderr, "irb140-plant: CANopen bus %s %s: %d drives\n", cfg.bus[b].name, irb140_can_spec(n->bus[b]),
                 cfg.bus[b].node_count);
@@ -123,7 +125,7 @@ int plant_loop402_export_eds(plant_loop *p, const char *path)
     irb140_bus_config cfg;
     if (load_bus_file(p, &cfg)) return 1;
     plant402 *n = &g_net;
-    if (plant402_init(n, &p->sim, &cfg, 0, p->node.period, 0)) return 1;
+    if (plant402_init(n, &p->sim, &cfg, 0, p->node.period, 0, 0.0)) return 1;
     /* fixed dates: the committed models/irb140-drive.eds equals a fresh export */
     const irb140_co_eds_file_info info = {.file_name = "irb140-drive.eds",
                                           .description = "IRB 140 joint drive: CiA 402 servo drive (CSP, CSV, CST)",

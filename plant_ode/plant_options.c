@@ -25,6 +25,8 @@ static void usage(FILE *f)
             "      --bus-file FILE   CANopen network (format irb140-bus/1, e.g. models/irb140-bus.yaml):\n"
             "                        the drives are CiA 301/402 slaves (default: the drive protocol)\n"
             "      --export-eds FILE write the CiA 402 drive's EDS (CiA 306) and exit\n"
+            "      --sync-timeout MS with --bus-file, real time: a drive without SYNC this long sends\n"
+            "                        EMCY 0x8100 (default: CiA 301's 1.5 x 0x1006)\n"
             "  -m, --model FILE      model file (default %s)\n"
             "  -d, --drives FILE     drive file (default %s)\n"
             "  -p, --profile NAME    drive profile: ideal or realistic (default ideal)\n"
@@ -105,6 +107,7 @@ static int take_option(plant_options *o, int c, char *arg)
     case 'v': ++o->verbose; break;
     case 1000: o->bus_file = arg; break;
     case 1001: o->export_eds = arg; break;
+    case 1002: o->sync_timeout_ms = atof(arg); break;
     case 'h': usage(stdout); exit(0);
     default: usage(stderr); return 2;
     }
@@ -138,6 +141,7 @@ int plant_options_parse(int argc, char **argv, plant_options *o)
         {"integrator", required_argument, 0, 'I'}, {"lcm", required_argument, 0, 'L'},
         {"truth-every", required_argument, 0, 'E'},
         {"bus-file", required_argument, 0, 1000}, {"export-eds", required_argument, 0, 1001},
+        {"sync-timeout", required_argument, 0, 1002},
         {"help", no_argument, 0, 'h'},          {0, 0, 0, 0}};
     set_defaults(o);
     int c;

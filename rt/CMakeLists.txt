@@ -66,6 +66,24 @@ if(IRB140_BUILD_TESTS)
   add_test(NAME rt_move_to_start_lockstep COMMAND ${sys} 47410 7910 3.3 "--lockstep --q0 10,-5,8,20,-15,30" -- --lockstep)
   set_tests_properties(rt_move_to_start_lockstep PROPERTIES
     PASS_REGULAR_EXPRESSION "moves to the start: 1 .*PASS: max TCP" FAIL_REGULAR_EXPRESSION "FAIL:" LABELS system)
+  # The same runs on the CANopen network (models/irb140-bus.yaml: the executive as the CiA
+  # 301/402 master, the plant's drives as CiA 402 slaves, three user-space buses): CST + CTC
+  # gives the private protocol's figure (2.769 um), PID its 956 um; CSV and CSP (607Ah = the
+  # position of the next SYNC, the CTC torque as 60B2h) are measured in docs/results.md.
+  set(bus_file ${PROJECT_SOURCE_DIR}/models/irb140-bus.yaml)
+  add_test(NAME rt_canopen_thesis_ctc_lockstep
+    COMMAND ${sys} 47460,47461,47462 7960 3.3 "--lockstep --bus-file ${bus_file}" -- --lockstep --bus-file ${bus_file})
+  add_test(NAME rt_canopen_thesis_pid_lockstep
+    COMMAND ${sys} 47463,47464,47465 7961 1000 "--lockstep --bus-file ${bus_file}" -- --lockstep --bus-file ${bus_file} --controller pid)
+  add_test(NAME rt_canopen_thesis_csv_lockstep
+    COMMAND ${sys} 47466,47467,47468 7962 3.3 "--lockstep --bus-file ${bus_file}" -- --lockstep --bus-file ${bus_file} --mode CSV)
+  add_test(NAME rt_canopen_thesis_csp_lockstep
+    COMMAND ${sys} 47469,47470,47471 7963 100 "--lockstep --bus-file ${bus_file}" -- --lockstep --bus-file ${bus_file} --mode CSP)
+  add_test(NAME rt_canopen_move_to_start_lockstep
+    COMMAND ${sys} 47472,47473,47474 7964 3.3 "--lockstep --bus-file ${bus_file} --q0 10,-5,8,20,-15,30" -- --lockstep --bus-file ${bus_file})
+  set_tests_properties(rt_canopen_thesis_ctc_lockstep rt_canopen_thesis_pid_lockstep rt_canopen_thesis_csv_lockstep
+    rt_canopen_thesis_csp_lockstep rt_canopen_move_to_start_lockstep PROPERTIES
+    PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL:" LABELS system)
   add_test(NAME rt_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/commands.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 47404 7904)
   set_tests_properties(rt_commands PROPERTIES RUN_SERIAL TRUE)
   # The bus-load check refuses a rate the configured bus cannot carry, and says why.

@@ -73,6 +73,7 @@ typedef struct rt_drive_bus {
     /* a CiA 301/402 network instead (drive_bus_canopen.h): exchange and command go there */
     struct rt_co_master *canopen;
     const double *ref_q, *ref_qd; /* CSP/CSV targets: the executive's reference (rad, rad/s) */
+    int csp_targets;              /* CSP: ref_q must be the position of the next SYNC */
     char comm_fault[160];         /* this cycle: an EMCY, a heartbeat lost, error-passive, bus-off */
 } rt_drive_bus;
 

@@ -20,6 +20,7 @@ void rt_co_bus_attach(rt_drive_bus *db, rt_co_master *m, int dof, int lockstep, 
     db->dof = dof;
     db->lockstep = lockstep;
     db->period_ns = llround(1e9 / rate_hz);
+    db->csp_targets = m->mode == IRB140_BUS_CSP;
     for (int i = 0; i < dof; ++i) {
         rt_co_node *n = &m->node[i];
         for (int k = 0; k < n->tpdo_count; ++k) n->tpdo_countdown[k] = n->tpdo[k].sync_start ? -1 : n->tpdo[k].transmission;

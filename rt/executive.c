@@ -52,12 +52,13 @@ int rt_exec_init(rt_executive *ex, const irb140_model *model, const irb140_traje
     ex->p = *p;
     ex->dt = 1.0 / p->rate_hz;
     ex->bus = bus;
-    bus->ref_q = ex->ref.q; /* CSP/CSV drives take the reference as their target */
+    bus->ref_q = ex->target_q; /* CSP drives take the position of the next SYNC, CSV this cycle's velocity */
     bus->ref_qd = ex->ref.qd;
     ex->commands = commands;
     ex->replies = replies;
     ex->records = records;
     irb140_trajectory_cursor_reset(&ex->cursor);
+    irb140_trajectory_cursor_reset(&ex->target_cursor);
     rt_lifecycle_init(&ex->lc);
     rt_lifecycle_apply(&ex->lc, RT_LC_EV_CONFIGURED, NULL, NULL);
     return account_reset(ex);
@@ -150,6 +151,7 @@ static void do_start(rt_executive *ex, const rt_exec_command *cmd)
     ex->prog_cycles = 0;
     ex->t_prog = 0.0;
     irb140_trajectory_cursor_reset(&ex->cursor);
+    irb140_trajectory_cursor_reset(&ex->target_cursor);
     account_reset(ex);
     reply(ex, cmd, 1, NULL);
 }
@@ -397,10 +399,32 @@ static void online_reference(rt_executive *ex)
     }
 }
 
+/* The position for the next SYNC, dt on: the program's (at most its end), the online move's
+   (its next cycle, already counted), else the held one. */
+static int next_target(rt_executive *ex, int was_running, int was_online)
+{
+    const size_t n = (size_t)ex->model->dof * sizeof ex->target_q[0];
+    if (was_running) {
+        const double t = fmin(ex->t_prog + ex->dt, ex->traj->duration);
+        int rc = irb140_trajectory_sample(ex->traj, ex->model, &ex->data, t, &ex->target_cursor, &ex->target_sample);
+        if (rc) return rc;
+        memcpy(ex->target_q, ex->target_sample.q, n);
+    } else if (was_online && ex->online) {
+        double qd[IRB140_MAX_DOF], qdd[IRB140_MAX_DOF];
+        irb140_online_move_eval(&ex->om, (double)ex->om_cycles * ex->dt, ex->target_q, qd, qdd);
+    } else if (was_online) {
+        memcpy(ex->target_q, ex->hold.q, n);
+    } else {
+        memcpy(ex->target_q, ex->ref.q, n);
+    }
+    return 0;
+}
+
 /* The reference of this cycle while ACTIVE; fills the Cartesian part of the record. */
 static int update_reference(rt_executive *ex)
 {
     rt_exec_record *r = &ex->rec;
+    const int was_online = ex->online && !ex->lc.running;
     r->move = -1;
     if (ex->lc.running) {
         int rc = irb140_trajectory_sample(ex->traj, ex->model, &ex->data, ex->t_prog, &ex->cursor, &ex->sample);
@@ -416,7 +440,7 @@ static int update_reference(rt_executive *ex)
     } else {
         ex->ref = ex->hold;
     }
-    return 0;
+    return ex->bus->csp_targets ? next_target(ex, ex->lc.running, was_online) : 0;
 }
 
 void rt_exec_note_stall(rt_executive *ex, double seconds, int move)

@@ -135,6 +135,11 @@ typedef struct rt_executive {
     int64_t prog_cycles;               /* cycles since START (skipped ones included) */
     irb140_reference ref;              /* the reference of this cycle */
     irb140_reference hold;             /* held when ACTIVE and not running */
+    /* CSP: the position for the next SYNC (CiA 402 CSP: 607Ah is where the drive is to be
+       at the next SYNC, reached by interpolation over the period) */
+    double target_q[IRB140_MAX_DOF];
+    irb140_trajectory_cursor target_cursor;
+    irb140_trajectory_point target_sample;
     int enabling;                      /* cycles since ACTIVATE while drives are not all enabled */
 
     /* online jerk-limited moves (irb140_online_move, time-optimal, planned in the cycle that

@@ -143,6 +143,25 @@ static void test_consumer_timeout(void **state)
     assert_int_equal(irb140_co_sync_process(&s, 0x05, 301500 * US + 1, &ev), 1); /* re-armed */
 }
 
+/* A longer consumer timeout (a simulated drive on a machine that is not real time). */
+static void test_consumer_timeout_set(void **state)
+{
+    (void)state;
+    irb140_co_sync s;
+    irb140_can_frame f;
+    irb140_co_sync_event ev;
+    irb140_co_sync_init(&s, 0x80, 1000, 0, NULL);
+    s.timeout_us = 250000;
+    sync_frame(&f, 0, 0);
+    assert_int_equal(irb140_co_sync_receive(&s, &f, 0x05, 0, &ev, NULL), 1);
+    assert_int_equal(irb140_co_sync_process(&s, 0x05, 1500 * US + 1, &ev), 0); /* 1.5 periods: not yet */
+    assert_int_equal(irb140_co_sync_process(&s, 0x05, 250000 * US, &ev), 0);
+    assert_int_equal(irb140_co_sync_process(&s, 0x05, 250000 * US + 1, &ev), 1);
+    assert_int_equal(ev.elapsed_ns, 250000 * US + 1);
+    irb140_co_sync_init(&s, 0x80, 1000, 0, NULL);
+    assert_int_equal(s.timeout_us, 0); /* init: CiA 301's 1.5 periods again */
+}
+
 static void test_write_checks(void **state)
 {
     (void)state;
@@ -219,7 +238,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_init_checks),      cmocka_unit_test(test_producer_counter),
         cmocka_unit_test(test_producer_states),  cmocka_unit_test(test_consumer_length),
-        cmocka_unit_test(test_consumer_timeout), cmocka_unit_test(test_write_checks),
+        cmocka_unit_test(test_consumer_timeout),
+        cmocka_unit_test(test_consumer_timeout_set), cmocka_unit_test(test_write_checks),
         cmocka_unit_test(test_extended_id),
         cmocka_unit_test(test_od_writes),
     };

@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # One whole-system run for ctest: the plant and the executive as separate processes on a
 # private user-space bus and LCM port; both are stopped on exit, also on failure.
-# Usage: system_run.sh BUILD SOURCE BUS_PORT LCM_PORT MAX_ERROR_UM PLANT_ARGS -- RT_ARGS...
+# Usage: system_run.sh BUILD SOURCE BUS_PORT[,PORT...] LCM_PORT MAX_ERROR_UM PLANT_ARGS -- RT_ARGS...
+# (several ports: one user-space bus each, the buses of a CANopen bus file, --bus-file)
 # Passes when the executive exits 0, the program completed, and the max TCP error <= MAX_ERROR_UM.
 set -u
-build=$1 source=$2 bus_port=$3 lcm_port=$4 max_um=$5 plant_args=$6
+build=$1 source=$2 bus_ports=$3 lcm_port=$4 max_um=$5 plant_args=$6
 shift 6
 [[ "${1:-}" == "--" ]] && shift
-bus="udp://239.255.40.1:$bus_port"
+bus=""
+IFS=, read -r -a ports <<<"$bus_ports"
+for p in "${ports[@]}"; do bus+="${bus:+,}udp://239.255.40.1:$p"; done
 lcm="udpm://239.255.76.67:$lcm_port?ttl=0"
 work=$(mktemp -d)
 plant_pid=""

@@ -375,11 +375,13 @@ def round_half_away(x):
 
 
 def check_targets(mode, s, log):
-    """CSP: 607Ah = the reference position q_des in increments; CSV: 60FFh = q̇_des (operating)."""
+    """CSP: 607Ah = the reference position of the next SYNC (the q_des of the cycle that SYNC
+    starts) in increments; CSV: 60FFh = q̇_des of the cycle that sent it (operating)."""
     inc_per_rad = ENC_INC * GEAR_MOTOR / (2 * math.pi * ENC_REV * GEAR_SHAFT)
     operating = [(k, p, v) for k, cw, p, v in s.targets if cw == 0x000F and k - 1 in log]
     if mode == "CSP":
-        wrong = [(k, p) for k, p, v in operating if p != round_half_away(log[k - 1].q_des[s.id - 1] * inc_per_rad)]
+        operating = [(k, p, v) for k, p, v in operating if k in log]
+        wrong = [(k, p) for k, p, v in operating if p != round_half_away(log[k].q_des[s.id - 1] * inc_per_rad)]
     else:
         wrong = [(k, v) for k, p, v in operating if v != round_half_away(log[k - 1].qd_des[s.id - 1] * inc_per_rad)]
     check(f"node {s.id}: {mode} targets = logged reference in increments", operating and not wrong,

@@ -83,6 +83,7 @@ static int comm_defaults(irb140_co_node *n, int with_maps, const char **reason)
 {
     const irb140_co_node_config *c = &n->cfg;
     if (irb140_co_sync_init(&n->sync, IRB140_CO_COB_SYNC, c->sync_period_us, c->sync_overflow, reason)) return IRB140_E_INVAL;
+    n->sync.timeout_us = c->sync_timeout_us;
     if (irb140_co_emcy_init(&n->emcy, c->node_id, 0, 0, reason)) return IRB140_E_INVAL;
     if (irb140_co_hb_producer_init(&n->hb, c->node_id, c->heartbeat_ms, reason)) return IRB140_E_INVAL;
     if (irb140_co_hb_consumer_init(&n->hbc, n->monitors, IRB140_CO_NODE_HB_MONITORS, reason)) return IRB140_E_INVAL;

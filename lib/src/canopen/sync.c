@@ -31,6 +31,7 @@ int irb140_co_sync_init(irb140_co_sync *s, uint32_t cob_id, uint32_t period_us, 
     s->monitoring = 0;
     s->timeout_reported = 0;
     s->last_ns = 0;
+    s->timeout_us = 0;
     return 0;
 }
 
@@ -174,7 +175,8 @@ int irb140_co_sync_process(irb140_co_sync *s, uint8_t nmt_state, int64_t now_ns,
     if (!s->monitoring || s->timeout_reported || s->period_us == 0 || irb140_co_sync_is_producer(s)) return 0;
     const int64_t elapsed = now_ns - s->last_ns;
     /* 1.5 periods, as CANopenNode: one SYNC may be late by half a period, not missing */
-    if (2 * elapsed <= 3 * (int64_t)s->period_us * NS_PER_US) return 0;
+    const int64_t twice_limit = s->timeout_us ? 2 * (int64_t)s->timeout_us * NS_PER_US : 3 * (int64_t)s->period_us * NS_PER_US;
+    if (2 * elapsed <= twice_limit) return 0;
     s->timeout_reported = 1;
     event_init(ev, IRB140_CO_SYNC_EV_TIMEOUT, now_ns);
     ev->emcy_code = IRB140_CO_EMCY_COMMUNICATION;

@@ -85,6 +85,7 @@ typedef struct irb140_co_node_config {
     uint16_t heartbeat_ms;   /**< 0x1017 at boot */
     uint32_t sync_period_us; /**< 0x1006 at boot (0: no SYNC timeout check) */
     uint8_t sync_overflow;   /**< 0x1019 at boot */
+    uint32_t sync_timeout_us; /**< SYNC consumer timeout (0: CiA 301's 1.5 × 0x1006) */
     /** Default PDO parameters (CiA 301: what reset communication restores): transmission
         type, TPDO SYNC start value, mapping (IRB140_CO_PDO_MAP values); count 0 = unmapped. */
     struct irb140_co_node_pdo_default {

@@ -43,12 +43,13 @@ typedef struct irb140_co_sync {
     int monitoring;       /**< consumer: a SYNC came, so its absence is an error */
     int timeout_reported;
     int64_t last_ns;      /**< consumer: when the last SYNC came */
+    uint32_t timeout_us;  /**< consumer: no SYNC for this long is a timeout; 0: 1.5 × 0x1006 */
 } irb140_co_sync;
 
 typedef enum irb140_co_sync_event_kind {
     IRB140_CO_SYNC_EV_SYNC = 1,    /**< a SYNC (sent or received): `counter` (0 without one) */
     IRB140_CO_SYNC_EV_LENGTH,      /**< a SYNC of the wrong length: EMCY `emcy_code` 0x8240 */
-    IRB140_CO_SYNC_EV_TIMEOUT      /**< no SYNC for `elapsed_ns` > 1.5 × 0x1006 */
+    IRB140_CO_SYNC_EV_TIMEOUT      /**< no SYNC for `elapsed_ns` > 1.5 × 0x1006 (or timeout_us) */
 } irb140_co_sync_event_kind;
 
 typedef struct irb140_co_sync_event {

@@ -35,6 +35,11 @@ target_link_libraries(irb140 PRIVATE Eigen3::Eigen PkgConfig::YAML PkgConfig::MS
 target_compile_definitions(irb140 PRIVATE _POSIX_C_SOURCE=200809L)
 # The algorithms are small fixed-size loops: let the compiler unroll them.
 target_compile_options(irb140 PRIVATE -O3 -fno-math-errno)
+# The batched forms pass 4-double vectors between always-inline helpers
+# (core/lanes_internal.h), never across a call: GCC's note on that ABI is noise there.
+file(GLOB batch_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*_batch.c
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/model/batch.c ${CMAKE_CURRENT_SOURCE_DIR}/src/core/cpu.c)
+set_source_files_properties(${batch_sources} PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 
 if(IRB140_BUILD_TESTS)
   # Library code never prints: no object of the archive may reference stdout/stderr, the

@@ -4,6 +4,7 @@
 #include "irb140/core/error.h"
 #include "irb140/model/model.h"
 #include "irb140/model/data.h"
+#include "irb140/model/batch.h"
 #include "irb140/kinematics/kinematics.h"
 #include "irb140/kinematics/ik.h"
 #include "irb140/dynamics/dynamics.h"

@@ -21,6 +21,7 @@
 #define IRB140_DYNAMICS_H
 
 #include "irb140/model/data.h"
+#include "irb140/model/batch.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -70,6 +71,29 @@ int irb140_forward_dynamics(const irb140_model *model, irb140_data *data, const 
  */
 int irb140_aba(const irb140_model *model, irb140_data *data, const double *q,
                const double *qd, const double *tau, double *qdd);
+
+/* ---- batched forms: n states in one call (irb140/model/batch.h: layout, kernels, status) ---- */
+
+/**
+ * irb140_rnea() for n states: q (rad), qd (rad/s), qdd (rad/s²) and tau (N·m) each hold n
+ * states of dof values one after the other; tau of state k = M q̈ + C q̇ + G + F(q̇) with the
+ * model's gravity, friction and armature.
+ */
+int irb140_rnea_batch(const irb140_model *model, irb140_batch_data *work, size_t n,
+                      const double *q, const double *qd, const double *qdd, double *tau,
+                      int *status);
+
+/** irb140_crba() for n states: M holds n row-major dof×dof matrices (kg·m²), one per state. */
+int irb140_crba_batch(const irb140_model *model, irb140_batch_data *work, size_t n,
+                      const double *q, double *M, int *status);
+
+/**
+ * irb140_aba() for n states: q̈ (rad/s²) from q (rad), q̇ (rad/s), τ (N·m), each n × dof;
+ * a state whose articulated inertia is not positive gets IRB140_E_NOT_POSDEF.
+ */
+int irb140_aba_batch(const irb140_model *model, irb140_batch_data *work, size_t n,
+                     const double *q, const double *qd, const double *tau, double *qdd,
+                     int *status);
 
 /**
  * Kinetic energy ½ q̇ᵀ M q̇ (armature included) and potential energy −Σ m_i gᵀ c_i

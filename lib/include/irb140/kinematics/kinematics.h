@@ -18,6 +18,7 @@
 #define IRB140_KINEMATICS_H
 
 #include "irb140/model/data.h"
+#include "irb140/model/batch.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -29,6 +30,15 @@ int irb140_fk(const irb140_model *model, irb140_data *data, const double *q,
 
 /** Forward kinematics to the pose vector [x y z a b c d] of the TCP. */
 int irb140_fk_pose(const irb140_model *model, irb140_data *data, const double *q, double pose[7]);
+
+/**
+ * Forward kinematics of n states in one call (irb140/model/batch.h gives the layout, the
+ * kernels and the status rules): q holds n states of dof joint angles (rad) one after the
+ * other; tool[k] receives state k's TCP frame {S_n}·Tz(tool_length) in {S_0} (m), the
+ * `tool` irb140_fk() gives for it. Frames 0..dof are not kept.
+ */
+int irb140_fk_batch(const irb140_model *model, irb140_batch_data *work, size_t n,
+                    const double *q, irb140_transform *tool, int *status);
 
 /** Flange frame {S_n} (without the tool offset) after irb140_fk(). */
 const irb140_transform *irb140_flange(const irb140_model *model, const irb140_data *data);

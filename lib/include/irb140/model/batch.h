@@ -1,0 +1,66 @@
+/**
+ * @file batch.h
+ * @brief The caller-owned workspace of the batched forms irb140_fk_batch(),
+ *        irb140_rnea_batch(), irb140_crba_batch() and irb140_aba_batch().
+ *
+ * A batched form computes N states in one call: the inputs are N states stored one after the
+ * other (state k's q at q + k·dof, the layout of a C-ordered (N, dof) array), the outputs
+ * likewise. Inside, the states go in blocks of IRB140_BATCH_LANES = 4, one quantity of the
+ * 4 states side by side in this workspace (structure of arrays), so that each operation of
+ * the algorithm is one SIMD instruction for 4 states: AVX2 when the CPU has it (checked at
+ * run time), two SSE2 instructions on any other x86-64, and plain C on other compilers.
+ * Each state's result is the single form's, bit for bit in a build without FMA contraction
+ * (the default flags; see docs/performance.md and tests/test_batch.c).
+ *
+ * Status: `status` (N ints, may be NULL) receives each state's code, as the single form
+ * would return it: 0, IRB140_E_NONFINITE (a NaN/Inf input of that state) or, for ABA,
+ * IRB140_E_NOT_POSDEF. A failed state's outputs are untouched; the other states are
+ * computed. The call returns 0 when every state succeeded, else the code of the first
+ * failed state; IRB140_E_INVAL for a NULL pointer (with N > 0) or a model not finalized.
+ *
+ * One workspace per thread. It has a fixed size (about 12 KB), no algorithm allocates,
+ * locks or prints.
+ */
+#ifndef IRB140_BATCH_H
+#define IRB140_BATCH_H
+
+#include <stddef.h>
+#include "irb140/model/model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** States per SIMD block. */
+#define IRB140_BATCH_LANES 4
+/** Doubles of block scratch in the workspace. */
+#define IRB140_BATCH_SCRATCH 1536
+
+/** Which kernel the batched forms run (irb140_batch_data.path). */
+typedef enum irb140_batch_path {
+    IRB140_BATCH_AUTO = 0,    /**< AVX2 when the CPU has it, else generic (the default) */
+    IRB140_BATCH_GENERIC = 1, /**< the portable kernel (SSE2 on x86-64)                 */
+    IRB140_BATCH_AVX2 = 2     /**< AVX2; falls back to generic on a CPU without it      */
+} irb140_batch_path;
+
+typedef struct irb140_batch_data {
+    /** Requested kernel; irb140_batch_data_init() sets IRB140_BATCH_AUTO. */
+    int path;
+    /** Scratch of one block of states, structure of arrays (32-byte aligned). */
+#if defined(__GNUC__) || defined(__clang__)
+    double scratch[IRB140_BATCH_SCRATCH] __attribute__((aligned(32)));
+#else
+    double scratch[IRB140_BATCH_SCRATCH];
+#endif
+} irb140_batch_data;
+
+/** Set path to IRB140_BATCH_AUTO and zero the scratch. */
+void irb140_batch_data_init(irb140_batch_data *work);
+
+/** The kernel the next batched call with `work` runs on this CPU: GENERIC or AVX2. */
+int irb140_batch_path_used(const irb140_batch_data *work);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,84 @@
+/*
+ * Forward kinematics of N states, 4 at a time (irb140/model/batch.h): the lane form of
+ * irb140_fk() (fk.c), the same chain T_i = T_{i-1} · Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i) and
+ * tool = T_n · Tz(tool_length), each operation applied to 4 states at once.
+ */
+#include "kinematics/kinematics_internal.h"
+#include "model/batch_internal.h"
+
+#if IRB140_HAVE_LANES
+/* The tool frames of one block: T[0..8] = R, T[9..11] = p, as irb140_transform. */
+IRB140_INLINE void fk_block(const irb140_model *m, const lanes *q, lanes T[12])
+{
+    const lanes one = lanes_of(1.0), zero = lanes_of(0.0);
+    lanes R[9] = {one, zero, zero, zero, one, zero, zero, zero, one};
+    lanes p[3] = {zero, zero, zero};
+    for (int i = 0; i < m->dof; ++i) {
+        const irb140_link *l = &m->link[i];
+        lanes st, ct;
+        lanes_sincos(q[i] + l->theta_offset, &st, &ct);
+        const double ca = m->derived.ca[i], sa = m->derived.sa[i];
+        /* R_{i+1} = R_i·Rz(θ)·Rx(α), row by row as in fk.c */
+        for (int r = 0; r < 3; ++r) {
+            const lanes x = R[3 * r], y = R[3 * r + 1], z = R[3 * r + 2];
+            const lanes yr = -st * x + ct * y;
+            R[3 * r] = ct * x + st * y;
+            R[3 * r + 1] = ca * yr + sa * z;
+            R[3 * r + 2] = -sa * yr + ca * z;
+            p[r] = p[r] + l->d * z + l->a * R[3 * r];
+        }
+    }
+    for (int k = 0; k < 9; ++k) T[k] = R[k];
+    for (int r = 0; r < 3; ++r) T[9 + r] = p[r] + m->tool_length * R[3 * r + 2];
+}
+
+IRB140_INLINE int fk_blocks(const irb140_model *m, size_t n, const double *q,
+                            irb140_transform *tool, int *status)
+{
+    const int dof = m->dof;
+    int rc = IRB140_OK;
+    for (size_t first = 0; first < n; first += IRB140_LANES) {
+        int ok[IRB140_LANES];
+        irb140_internal_batch_finite(&q, 1, dof, first, n, ok, status, &rc);
+        lanes ql[IRB140_MAX_DOF], T[12];
+        lanes_load(q, first, n, dof, dof, ok, ql);
+        fk_block(m, ql, T);
+        lanes_store(T, first, n, 12, 12, ok, tool[0].R);
+    }
+    return rc;
+}
+
+static int fk_generic(const irb140_model *m, size_t n, const double *q, irb140_transform *tool,
+                      int *status)
+{
+    return fk_blocks(m, n, q, tool, status);
+}
+
+IRB140_TARGET_AVX2 static int fk_avx2(const irb140_model *m, size_t n, const double *q,
+                                      irb140_transform *tool, int *status)
+{
+    return fk_blocks(m, n, q, tool, status);
+}
+#endif
+
+int irb140_fk_batch(const irb140_model *m, irb140_batch_data *work, size_t n, const double *q,
+                    irb140_transform *tool, int *status)
+{
+    if (!m || !work || !m->finalized) return IRB140_E_INVAL;
+    if (n == 0) return IRB140_OK;
+    if (!q || !tool) return IRB140_E_INVAL;
+#if IRB140_HAVE_LANES
+    if (irb140_internal_batch_avx2(work)) return fk_avx2(m, n, q, tool, status);
+    return fk_generic(m, n, q, tool, status);
+#else
+    /* portable C: the single form state by state */
+    irb140_data data;
+    int rc = IRB140_OK;
+    for (size_t k = 0; k < n; ++k) {
+        const int r = irb140_fk(m, &data, q + k * (size_t)m->dof, &tool[k]);
+        if (status) status[k] = r;
+        if (r && !rc) rc = r;
+    }
+    return rc;
+#endif
+}

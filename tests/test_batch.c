@@ -3,7 +3,8 @@
  * in a build without FMA (the default flags: the lanes do the single form's operations in the
  * same order, and x86-64 without -march has no fused multiply-add to contract them into),
  * else within 1e-14 relative (with -march=native both sides may fuse a·b + c, each where its
- * compiler chose). Every kernel the CPU runs (generic, AVX2) is checked, for N that is and is
+ * compiler chose). Every kernel the CPU runs (generic lanes, AVX2 lanes, the single form
+ * state by state) is checked, for N that is and is
  * not a multiple of the 4 lanes, on three model variants (reference; tool and payload; drive
  * terms), with angles over the joint ranges and over ±20 rad (every quadrant of sin/cos) and
  * one beyond 1e5 rad (the libm fallback). NaN/Inf states get the single form's code and
@@ -129,13 +130,14 @@ static void for_every_kernel(void (*check)(const irb140_model *, int, int))
     irb140_batch_data_init(&w);
     w.path = IRB140_BATCH_AVX2;
     const int avx2 = irb140_batch_path_used(&w) == IRB140_BATCH_AVX2;
-    print_message("kernels checked: generic%s\n", avx2 ? ", avx2" : " (this CPU has no AVX2)");
+    print_message("kernels checked: generic, single%s\n", avx2 ? ", avx2" : " (this CPU has no AVX2)");
     for (size_t v = 0; v < sizeof variants / sizeof variants[0]; ++v) {
         irb140_model m;
         build_variant(&variants[v], &m);
         for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; ++s) {
             fill_states(&r, &m, sizes[s]);
             check(&m, IRB140_BATCH_GENERIC, sizes[s]);
+            check(&m, IRB140_BATCH_SINGLE, sizes[s]);
             if (avx2) check(&m, IRB140_BATCH_AVX2, sizes[s]);
         }
     }

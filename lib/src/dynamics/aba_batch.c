@@ -259,11 +259,13 @@ int irb140_aba_batch(const irb140_model *m, irb140_batch_data *work, size_t n, c
     if (!m || !work || !m->finalized) return IRB140_E_INVAL;
     if (n == 0) return IRB140_OK;
     if (!q || !qd || !tau || !qdd) return IRB140_E_INVAL;
+    const int kernel = irb140_internal_batch_kernel(work);
 #if IRB140_HAVE_LANES
     aba_lanes *b = (aba_lanes *)(void *)work->scratch;
-    if (irb140_internal_batch_avx2(work)) return aba_avx2(m, b, n, q, qd, tau, qdd, status);
-    return aba_generic(m, b, n, q, qd, tau, qdd, status);
-#else
+    if (kernel == IRB140_BATCH_AVX2) return aba_avx2(m, b, n, q, qd, tau, qdd, status);
+    if (kernel == IRB140_BATCH_GENERIC) return aba_generic(m, b, n, q, qd, tau, qdd, status);
+#endif
+    (void)kernel;
     irb140_data data;
     int rc = IRB140_OK;
     for (size_t k = 0; k < n; ++k) {
@@ -273,5 +275,4 @@ int irb140_aba_batch(const irb140_model *m, irb140_batch_data *work, size_t n, c
         if (r && !rc) rc = r;
     }
     return rc;
-#endif
 }

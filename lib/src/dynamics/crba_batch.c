@@ -119,11 +119,13 @@ int irb140_crba_batch(const irb140_model *m, irb140_batch_data *work, size_t n, 
     if (!m || !work || !m->finalized) return IRB140_E_INVAL;
     if (n == 0) return IRB140_OK;
     if (!q || !M) return IRB140_E_INVAL;
+    const int kernel = irb140_internal_batch_kernel(work);
 #if IRB140_HAVE_LANES
     crba_lanes *b = (crba_lanes *)(void *)work->scratch;
-    if (irb140_internal_batch_avx2(work)) return crba_avx2(m, b, n, q, M, status);
-    return crba_generic(m, b, n, q, M, status);
-#else
+    if (kernel == IRB140_BATCH_AVX2) return crba_avx2(m, b, n, q, M, status);
+    if (kernel == IRB140_BATCH_GENERIC) return crba_generic(m, b, n, q, M, status);
+#endif
+    (void)kernel;
     irb140_data data;
     int rc = IRB140_OK;
     for (size_t k = 0; k < n; ++k) {
@@ -133,5 +135,4 @@ int irb140_crba_batch(const irb140_model *m, irb140_batch_data *work, size_t n, 
         if (r && !rc) rc = r;
     }
     return rc;
-#endif
 }

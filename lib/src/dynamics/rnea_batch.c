@@ -141,11 +141,13 @@ int irb140_rnea_batch(const irb140_model *m, irb140_batch_data *work, size_t n, 
     if (!m || !work || !m->finalized) return IRB140_E_INVAL;
     if (n == 0) return IRB140_OK;
     if (!q || !qd || !qdd || !tau) return IRB140_E_INVAL;
+    const int kernel = irb140_internal_batch_kernel(work);
 #if IRB140_HAVE_LANES
     rnea_lanes *b = (rnea_lanes *)(void *)work->scratch;
-    if (irb140_internal_batch_avx2(work)) return rnea_avx2(m, b, n, q, qd, qdd, tau, status);
-    return rnea_generic(m, b, n, q, qd, qdd, tau, status);
-#else
+    if (kernel == IRB140_BATCH_AVX2) return rnea_avx2(m, b, n, q, qd, qdd, tau, status);
+    if (kernel == IRB140_BATCH_GENERIC) return rnea_generic(m, b, n, q, qd, qdd, tau, status);
+#endif
+    (void)kernel;
     irb140_data data;
     int rc = IRB140_OK;
     for (size_t k = 0; k < n; ++k) {
@@ -155,5 +157,4 @@ int irb140_rnea_batch(const irb140_model *m, irb140_batch_data *work, size_t n, 
         if (r && !rc) rc = r;
     }
     return rc;
-#endif
 }

@@ -67,11 +67,13 @@ int irb140_fk_batch(const irb140_model *m, irb140_batch_data *work, size_t n, co
     if (!m || !work || !m->finalized) return IRB140_E_INVAL;
     if (n == 0) return IRB140_OK;
     if (!q || !tool) return IRB140_E_INVAL;
+    const int kernel = irb140_internal_batch_kernel(work);
 #if IRB140_HAVE_LANES
-    if (irb140_internal_batch_avx2(work)) return fk_avx2(m, n, q, tool, status);
-    return fk_generic(m, n, q, tool, status);
-#else
-    /* portable C: the single form state by state */
+    if (kernel == IRB140_BATCH_AVX2) return fk_avx2(m, n, q, tool, status);
+    if (kernel == IRB140_BATCH_GENERIC) return fk_generic(m, n, q, tool, status);
+#endif
+    (void)kernel;
+    /* the single form, state by state */
     irb140_data data;
     int rc = IRB140_OK;
     for (size_t k = 0; k < n; ++k) {
@@ -80,5 +82,4 @@ int irb140_fk_batch(const irb140_model *m, irb140_batch_data *work, size_t n, co
         if (r && !rc) rc = r;
     }
     return rc;
-#endif
 }

@@ -9,8 +9,8 @@
 #include "model/model_internal.h"
 #include "irb140/model/batch.h"
 
-/* 1 when `work` selects the AVX2 kernel on this CPU. */
-int irb140_internal_batch_avx2(const irb140_batch_data *work);
+/* The kernel `work` selects on this CPU: IRB140_BATCH_GENERIC, _AVX2 or _SINGLE. */
+int irb140_internal_batch_kernel(const irb140_batch_data *work);
 
 /*
  * The lanes of the block starting at state `first` whose inputs are all finite:

@@ -7,8 +7,11 @@
  * other (state k's q at q + k·dof, the layout of a C-ordered (N, dof) array), the outputs
  * likewise. Inside, the states go in blocks of IRB140_BATCH_LANES = 4, one quantity of the
  * 4 states side by side in this workspace (structure of arrays), so that each operation of
- * the algorithm is one SIMD instruction for 4 states: AVX2 when the CPU has it (checked at
- * run time), two SSE2 instructions on any other x86-64, and plain C on other compilers.
+ * the algorithm is one AVX2 instruction for 4 states when the CPU has AVX2 (checked at run
+ * time). Without AVX2 the call runs the single form state by state: the same lanes compiled
+ * for SSE2 (two instructions per operation, IRB140_BATCH_GENERIC) measured 1.2-1.5x slower
+ * than that on x86-64 (docs/performance.md); GENERIC stays selectable, the portable form of
+ * the lane code for other CPUs and compilers with GCC's vector extensions.
  * Each state's result is the single form's, bit for bit in a build without FMA contraction
  * (the default flags; see docs/performance.md and tests/test_batch.c).
  *
@@ -38,9 +41,10 @@ extern "C" {
 
 /** Which kernel the batched forms run (irb140_batch_data.path). */
 typedef enum irb140_batch_path {
-    IRB140_BATCH_AUTO = 0,    /**< AVX2 when the CPU has it, else generic (the default) */
-    IRB140_BATCH_GENERIC = 1, /**< the portable kernel (SSE2 on x86-64)                 */
-    IRB140_BATCH_AVX2 = 2     /**< AVX2; falls back to generic on a CPU without it      */
+    IRB140_BATCH_AUTO = 0,    /**< AVX2 when the CPU has it, else SINGLE (the default)     */
+    IRB140_BATCH_GENERIC = 1, /**< the lane kernel without AVX (SSE2 on x86-64)            */
+    IRB140_BATCH_AVX2 = 2,    /**< the lane kernel on AVX2; SINGLE on a CPU without it     */
+    IRB140_BATCH_SINGLE = 3   /**< the single form, state by state                        */
 } irb140_batch_path;
 
 typedef struct irb140_batch_data {
@@ -57,7 +61,7 @@ typedef struct irb140_batch_data {
 /** Set path to IRB140_BATCH_AUTO and zero the scratch. */
 void irb140_batch_data_init(irb140_batch_data *work);
 
-/** The kernel the next batched call with `work` runs on this CPU: GENERIC or AVX2. */
+/** The kernel the next batched call with `work` runs on this CPU: GENERIC, AVX2 or SINGLE. */
 int irb140_batch_path_used(const irb140_batch_data *work);
 
 #ifdef __cplusplus

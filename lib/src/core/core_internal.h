@@ -6,6 +6,8 @@
 #define IRB140_CORE_INTERNAL_H
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 #include "irb140/core/error.h"
 
 #define IRB140_PI 3.14159265358979323846
@@ -58,8 +60,15 @@ static inline void sym3_mul_v(const double I[6], const double x[3], double y[3])
 /*
  * sin and cos of a joint angle together, without libm's general machinery: Cody–Waite
  * reduction by π/2 (two-part constant: exact for |x| < 2^20·π/2) and fdlibm's minimax
- * kernels on [−π/4, π/4]; within 1 ulp of libm (tests/test_kinematics.c). Outside
+ * kernels on [−π/4, π/4]; within 1 ulp of libm (tests/test_internal_sincos.c). Outside
  * |x| < 1e5 (never a joint angle) it falls back to libm.
+ * Branch-free: k = nearbyint(x·2/π) is (v + 1.5·2^52) − 1.5·2^52, the same integer in
+ * round-to-nearest for |v| < 2^51 without a call to libm (x86-64 without SSE4.1 has no
+ * rounding instruction), and the quadrant k mod 4 is the low bits of v + 1.5·2^52 (1.5·2^52
+ * ≡ 0 mod 4, two's complement for k < 0). Quadrant q gives (sin, cos) = (s, c), (c, −s),
+ * (−s, −c), (−c, s): swap for odd q, negate sin for q & 2, cos for (q + 1) & 2, done on the
+ * bits, since with random angles a branch on q mispredicts about every other call.
+ * core/lanes_internal.h has the same operations for 4 angles at once (lanes_sincos).
  */
 static inline void irb140_sincos(double x, double *s, double *c)
 {
@@ -71,7 +80,12 @@ static inline void irb140_sincos(double x, double *s, double *c)
     static const double two_over_pi = 6.36619772367581382433e-01;
     static const double pio2_1 = 1.57079632673412561417e+00;  /* first 33 bits of π/2 */
     static const double pio2_1t = 6.07710050650619224932e-11; /* π/2 − pio2_1 */
-    const double k = nearbyint(x * two_over_pi);
+    static const double shifter = 6755399441055744.0;        /* 1.5·2^52 */
+    const double t = x * two_over_pi + shifter;
+    const double k = t - shifter;
+    uint64_t quadrant;
+    memcpy(&quadrant, &t, sizeof t);
+    quadrant &= 3;
     const double r = (x - k * pio2_1) - k * pio2_1t;
     const double z = r * r;
     /* fdlibm __kernel_sin / __kernel_cos coefficients */
@@ -84,12 +98,15 @@ static inline void irb140_sincos(double x, double *s, double *c)
                       z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
     const double hz = 0.5 * z, w = 1.0 - hz;
     const double cr = w + (((1.0 - w) - hz) + z * cp);
-    switch (((long)k) & 3) {
-    case 0: *s = sr; *c = cr; break;
-    case 1: *s = cr; *c = -sr; break;
-    case 2: *s = -sr; *c = -cr; break;
-    default: *s = -cr; *c = sr; break;
-    }
+    uint64_t sb, cb;
+    memcpy(&sb, &sr, sizeof sb);
+    memcpy(&cb, &cr, sizeof cb);
+    const uint64_t swap = (uint64_t)0 - (quadrant & 1);
+    uint64_t so = (sb & ~swap) | (cb & swap), co = (cb & ~swap) | (sb & swap);
+    so ^= (quadrant & 2) << 62;
+    co ^= ((quadrant + 1) & 2) << 62;
+    memcpy(s, &so, sizeof so);
+    memcpy(c, &co, sizeof co);
 }
 
 static inline int all_finite(const double *x, int n)

@@ -1,8 +1,56 @@
 /*
  * Forward kinematics: T_i = T_{i-1} · A_i with A_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i),
  * θ_i = q_i + theta_offset_i; tool = T_n · Tz(tool_length).
+ *
+ * The step R_i = R_{i-1}·Rz(θ)·Rx(α) acts on each row (x, y, z) of R_{i-1}: the columns
+ * become x' = c x + s y, y' = c_α(−s x + c y) + s_α z, z' = −s_α(−s x + c y) + c_α z, and
+ * the origin p_i = p_{i-1} + d z + a x': 14 flops a row, 42 a joint. From the identity,
+ * frame 1 is R_1 = Rz(θ_1)·Rx(α_1) and p_1 = (a c, a s, d) directly (the same numbers, zero
+ * signs aside). The chain stays in locals (registers); each frame is only stored.
+ * fk_batch.c has the same operations for 4 states at once.
  */
 #include "kinematics/kinematics_internal.h"
+
+/*
+ * The chain R, p in registers: rows 0 and 1 of R side by side in pairs (x = (R00, R10),
+ * y = (R01, R11), z = (R02, R12), p01 = (p0, p1)), one SSE2 operation for both rows, and
+ * row 2 alone; each row gets exactly the operations of the step above.
+ */
+#if defined(__GNUC__) || defined(__clang__)
+typedef double fk_pair __attribute__((vector_size(16)));
+#else
+#error "fk.c needs GCC's or Clang's vector extensions (any target: they fall back to scalar code)"
+#endif
+typedef struct fk_chain {
+    fk_pair x, y, z, p01;
+    double x2, y2, z2, p2;
+} fk_chain;
+
+/* R ← R·Rz(θ)·Rx(α), p ← p + d z + a x'. */
+static inline void fk_step(fk_chain *c, double st, double ct, double ca, double sa, double d,
+                           double a)
+{
+    const fk_pair yr = -st * c->x + ct * c->y;
+    const fk_pair xn = ct * c->x + st * c->y;
+    c->p01 = c->p01 + d * c->z + a * xn;
+    c->y = ca * yr + sa * c->z;
+    c->z = -sa * yr + ca * c->z;
+    c->x = xn;
+    const double yr2 = -st * c->x2 + ct * c->y2;
+    const double xn2 = ct * c->x2 + st * c->y2;
+    c->p2 = c->p2 + d * c->z2 + a * xn2;
+    c->y2 = ca * yr2 + sa * c->z2;
+    c->z2 = -sa * yr2 + ca * c->z2;
+    c->x2 = xn2;
+}
+
+static inline void fk_store(const fk_chain *c, irb140_transform *F)
+{
+    F->R[0] = c->x[0]; F->R[1] = c->y[0]; F->R[2] = c->z[0];
+    F->R[3] = c->x[1]; F->R[4] = c->y[1]; F->R[5] = c->z[1];
+    F->R[6] = c->x2;   F->R[7] = c->y2;   F->R[8] = c->z2;
+    F->p[0] = c->p01[0]; F->p[1] = c->p01[1]; F->p[2] = c->p2;
+}
 
 int irb140_fk(const irb140_model *m, irb140_data *data, const double *q, irb140_transform *tool)
 {
@@ -14,26 +62,24 @@ int irb140_fk(const irb140_model *m, irb140_data *data, const double *q, irb140_
     irb140_transform *F = data->frame;
     static const irb140_transform identity = {{1, 0, 0, 0, 1, 0, 0, 0, 1}, {0, 0, 0}};
     F[0] = identity;
-    for (int i = 0; i < n; ++i) {
+    /* frame 1 from the identity: R_1 = Rz(θ_1)·Rx(α_1), p_1 = (a c, a s, d) */
+    double st, ct;
+    irb140_sincos(q[0] + m->link[0].theta_offset, &st, &ct);
+    const double ca = m->derived.ca[0], sa = m->derived.sa[0], a = m->link[0].a;
+    fk_chain c = {{ct, st}, {ca * -st, ca * ct}, {-sa * -st, -sa * ct}, {a * ct, a * st},
+                  0.0, sa, ca, m->link[0].d};
+    fk_store(&c, &F[1]);
+    for (int i = 1; i < n; ++i) {
         const irb140_link *l = &m->link[i];
-        double st, ct;
         irb140_sincos(q[i] + l->theta_offset, &st, &ct);
-        const double ca = m->derived.ca[i], sa = m->derived.sa[i];
-        const double *R = F[i].R;
-        double *Rn = F[i + 1].R;
-        /* R_{i+1} = R_i·Rz(θ)·Rx(α): columns x' = c x + s y, y'' = c_α(−s x + c y) + s_α z, ... */
-        for (int r = 0; r < 3; ++r) {
-            const double x = R[3 * r], y = R[3 * r + 1], z = R[3 * r + 2];
-            const double yr = -st * x + ct * y;
-            Rn[3 * r] = ct * x + st * y;
-            Rn[3 * r + 1] = ca * yr + sa * z;
-            Rn[3 * r + 2] = -sa * yr + ca * z;
-            /* origin: p_i + d·z_i + a·x_{i+1} */
-            F[i + 1].p[r] = F[i].p[r] + l->d * z + l->a * Rn[3 * r];
-        }
+        fk_step(&c, st, ct, m->derived.ca[i], m->derived.sa[i], l->d, l->a);
+        fk_store(&c, &F[i + 1]);
     }
+    const double L = m->tool_length;
     data->tool = F[n];
-    for (int r = 0; r < 3; ++r) data->tool.p[r] += m->tool_length * F[n].R[3 * r + 2];
+    data->tool.p[0] = c.p01[0] + L * c.z[0];
+    data->tool.p[1] = c.p01[1] + L * c.z[1];
+    data->tool.p[2] = c.p2 + L * c.z2;
     if (tool) *tool = data->tool;
     return IRB140_OK;
 }

@@ -10,15 +10,18 @@
 /* The tool frames of one block: T[0..8] = R, T[9..11] = p, as irb140_transform. */
 IRB140_INLINE void fk_block(const irb140_model *m, const lanes *q, lanes T[12])
 {
-    const lanes one = lanes_of(1.0), zero = lanes_of(0.0);
-    lanes R[9] = {one, zero, zero, zero, one, zero, zero, zero, one};
-    lanes p[3] = {zero, zero, zero};
-    for (int i = 0; i < m->dof; ++i) {
+    lanes st, ct;
+    lanes_sincos(q[0] + m->link[0].theta_offset, &st, &ct);
+    const double ca0 = m->derived.ca[0], sa0 = m->derived.sa[0], a0 = m->link[0].a;
+    /* frame 1 from the identity, as in fk.c */
+    lanes R[9] = {ct, ca0 * -st, -sa0 * -st, st, ca0 * ct, -sa0 * ct, lanes_of(0.0), lanes_of(sa0),
+                  lanes_of(ca0)};
+    lanes p[3] = {a0 * ct, a0 * st, lanes_of(m->link[0].d)};
+    for (int i = 1; i < m->dof; ++i) {
         const irb140_link *l = &m->link[i];
-        lanes st, ct;
         lanes_sincos(q[i] + l->theta_offset, &st, &ct);
         const double ca = m->derived.ca[i], sa = m->derived.sa[i];
-        /* R_{i+1} = R_i·Rz(θ)·Rx(α), row by row as in fk.c */
+        /* R_{i+1} = R_i·Rz(θ)·Rx(α), row by row as in fk.c's fk_step */
         for (int r = 0; r < 3; ++r) {
             const lanes x = R[3 * r], y = R[3 * r + 1], z = R[3 * r + 2];
             const lanes yr = -st * x + ct * y;

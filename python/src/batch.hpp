@@ -1,19 +1,35 @@
 // One library call per state: a state is (q) or (q, qd[, qdd | tau]) of shape (dof,), or N of
 // them stacked as (N, dof); the output is (item...) or (N, item...). Batches run without the GIL.
+// Where the library has a batched form (irb140_*_batch: 4 states per SIMD block), N states go
+// to it in one call instead (`batch`); its results are the single form's, bit for bit.
 #pragma once
 #include "common.hpp"
 #include <cmath>
+#include <cstddef>
 #include <optional>
+#include <type_traits>
+#include <vector>
 
 namespace irb140py {
 
 /** On IRB140_E_NONFINITE: the first NaN/Inf of the inputs, for the message ("qd[2] = nan"). */
 std::string first_nonfinite(const InArray *in, const char *const *names, int count, npy_intp state, npy_intp dof);
 
-template <int NIN, class Call>
+/** The batched forms' workspace of this thread (12 KB, irb140/model/batch.h). */
+inline irb140_batch_data *batch_work()
+{
+    static thread_local irb140_batch_data work;  // zeroed: path IRB140_BATCH_AUTO
+    return &work;
+}
+
+/**
+ * call(p, o) computes one state (p[k]: input k, o: its output); batch(n, p, o, status), when not
+ * nullptr, computes n states stored one after the other and fills status[0..n).
+ */
+template <int NIN, class Call, class Batch = std::nullptr_t>
 nb::object map_states(const char *fn, const Model &model, const nb::handle (&args)[NIN],
                       const char *const (&names)[NIN], const npy_intp *item, int item_nd, nb::handle out,
-                      Call &&call)
+                      Call &&call, Batch &&batch = nullptr)
 {
     const npy_intp dof = model.m.dof;
     InArray in[NIN];
@@ -40,10 +56,17 @@ nb::object map_states(const char *fn, const Model &model, const nb::handle (&arg
     } else {
         std::optional<nb::gil_scoped_release> nogil;
         if (n >= GIL_FREE_BATCH) nogil.emplace();
-        for (npy_intp i = 0; i < n && rc == 0; ++i) {
-            for (int k = 0; k < NIN; ++k) p[k] = in[k].data + i * dof;
-            rc = call(p, o + i * per);
-            bad = i;
+        if constexpr (!std::is_same_v<std::decay_t<Batch>, std::nullptr_t>) {
+            std::vector<int> status((size_t)n);
+            for (int k = 0; k < NIN; ++k) p[k] = in[k].data;
+            if (batch((size_t)n, p, o, status.data()) != 0)
+                for (npy_intp i = 0; i < n && rc == 0; ++i) rc = status[(size_t)i], bad = i;
+        } else {
+            for (npy_intp i = 0; i < n && rc == 0; ++i) {
+                for (int k = 0; k < NIN; ++k) p[k] = in[k].data + i * dof;
+                rc = call(p, o + i * per);
+                bad = i;
+            }
         }
     }
     if (rc) {

@@ -17,9 +17,12 @@ nb::object rnea(const Model &m, Data &d, nb::handle q, nb::handle qd, nb::handle
     const npy_intp item[1] = {m.m.dof};
     const nb::handle args[3] = {q, qd, qdd};
     if (gravity.is_none() && wrench.is_none() && !no_gravity && !no_friction && !no_armature)
-        return map_states<3>(fn, m, args, Q_QD_QDD, item, 1, out, [&](const double *const *p, double *o) {
-            return irb140_rnea(&m.m, &d.d, p[0], p[1], p[2], o);
-        });
+        return map_states<3>(
+            fn, m, args, Q_QD_QDD, item, 1, out,
+            [&](const double *const *p, double *o) { return irb140_rnea(&m.m, &d.d, p[0], p[1], p[2], o); },
+            [&](size_t n, const double *const *p, double *o, int *status) {
+                return irb140_rnea_batch(&m.m, batch_work(), n, p[0], p[1], p[2], o, status);
+            });
     double g[3], w[6];
     irb140_rnea_options opt{};
     if (!gravity.is_none()) read_vec(gravity, 3, g, fn, "gravity"), opt.gravity = g;
@@ -36,17 +39,24 @@ nb::object crba(const Model &m, Data &d, nb::handle q, nb::handle out)
 {
     const npy_intp item[2] = {m.m.dof, m.m.dof};
     const nb::handle args[1] = {q};
-    return map_states<1>("irb140.crba", m, args, Q, item, 2, out,
-                         [&](const double *const *p, double *o) { return irb140_crba(&m.m, &d.d, p[0], o); });
+    return map_states<1>(
+        "irb140.crba", m, args, Q, item, 2, out,
+        [&](const double *const *p, double *o) { return irb140_crba(&m.m, &d.d, p[0], o); },
+        [&](size_t n, const double *const *p, double *o, int *status) {
+            return irb140_crba_batch(&m.m, batch_work(), n, p[0], o, status);
+        });
 }
 
 nb::object aba(const Model &m, Data &d, nb::handle q, nb::handle qd, nb::handle tau, nb::handle out)
 {
     const npy_intp item[1] = {m.m.dof};
     const nb::handle args[3] = {q, qd, tau};
-    return map_states<3>("irb140.aba", m, args, Q_QD_TAU, item, 1, out, [&](const double *const *p, double *o) {
-        return irb140_aba(&m.m, &d.d, p[0], p[1], p[2], o);
-    });
+    return map_states<3>(
+        "irb140.aba", m, args, Q_QD_TAU, item, 1, out,
+        [&](const double *const *p, double *o) { return irb140_aba(&m.m, &d.d, p[0], p[1], p[2], o); },
+        [&](size_t n, const double *const *p, double *o, int *status) {
+            return irb140_aba_batch(&m.m, batch_work(), n, p[0], p[1], p[2], o, status);
+        });
 }
 
 nb::object forward_dynamics(const Model &m, Data &d, nb::handle q, nb::handle qd, nb::handle tau, nb::handle out)

@@ -20,24 +20,48 @@ namespace {
 const char *const Q[1] = {"q"};
 const char *const Q_QD[2] = {"q", "qd"};
 
+// The batched FK's tool frames of n states, then `put` turns each into its output item; data's
+// frames are the last state's, as after a loop of single calls.
+template <class Put>
+int fk_states(const Model &m, Data &d, size_t n, const double *q, double *o, npy_intp per, int *status, Put &&put)
+{
+    std::vector<irb140_transform> T(n);
+    const int rc = irb140_fk_batch(&m.m, batch_work(), n, q, T.data(), status);
+    for (size_t k = 0; k < n; ++k)
+        if (status[k] == 0) put(T[k], o + (npy_intp)k * per);
+    if (rc == 0 && n > 0) irb140_fk(&m.m, &d.d, q + (n - 1) * (size_t)m.m.dof, nullptr);
+    return rc;
+}
+
 nb::object fk(const Model &m, Data &d, nb::handle q, nb::handle out)
 {
     static const npy_intp item[2] = {4, 4};
     const nb::handle args[1] = {q};
-    return map_states<1>("irb140.fk", m, args, Q, item, 2, out, [&](const double *const *p, double *o) {
-        irb140_transform T;
-        int rc = irb140_fk(&m.m, &d.d, p[0], &T);
-        if (rc == 0) transform_to_h(T, o);
-        return rc;
-    });
+    return map_states<1>(
+        "irb140.fk", m, args, Q, item, 2, out,
+        [&](const double *const *p, double *o) {
+            irb140_transform T;
+            int rc = irb140_fk(&m.m, &d.d, p[0], &T);
+            if (rc == 0) transform_to_h(T, o);
+            return rc;
+        },
+        [&](size_t n, const double *const *p, double *o, int *status) {
+            return fk_states(m, d, n, p[0], o, 16, status, [](const irb140_transform &T, double *h) { transform_to_h(T, h); });
+        });
 }
 
+// irb140_fk_pose() is irb140_fk() and then irb140_pose_from_transform() of the tool frame.
 nb::object fk_pose(const Model &m, Data &d, nb::handle q, nb::handle out)
 {
     static const npy_intp item[1] = {7};
     const nb::handle args[1] = {q};
-    return map_states<1>("irb140.fk_pose", m, args, Q, item, 1, out,
-                         [&](const double *const *p, double *o) { return irb140_fk_pose(&m.m, &d.d, p[0], o); });
+    return map_states<1>(
+        "irb140.fk_pose", m, args, Q, item, 1, out,
+        [&](const double *const *p, double *o) { return irb140_fk_pose(&m.m, &d.d, p[0], o); },
+        [&](size_t n, const double *const *p, double *o, int *status) {
+            return fk_states(m, d, n, p[0], o, 7, status,
+                             [](const irb140_transform &T, double *pose) { irb140_pose_from_transform(&T, pose); });
+        });
 }
 
 nb::object jacobian(const Model &m, Data &d, nb::handle q, nb::handle out)

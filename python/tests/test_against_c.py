@@ -6,7 +6,7 @@ import pytest
 import irb140
 from conftest import hexs, random_states, unhex
 
-N = 64
+N = 67  # not a multiple of the batched forms' 4 lanes: the last block is partly filled
 ONE = {"fk": irb140.fk, "fk_pose": irb140.fk_pose, "jacobian": irb140.jacobian,
        "pose_jacobian": irb140.pose_jacobian, "crba": irb140.crba, "gravity": irb140.gravity}
 TWO = {"jdot": irb140.jacobian_dot_qd, "coriolis": irb140.coriolis, "energy": irb140.energy}

@@ -1,11 +1,12 @@
 /*
- * The batched forms (irb140_*_batch) against the single forms, state by state: bit for bit
- * in a build without FMA (the default flags: the lanes do the single form's operations in the
- * same order, and x86-64 without -march has no fused multiply-add to contract them into),
- * else within 1e-14 relative (with -march=native both sides may fuse a·b + c, each where its
- * compiler chose). Every kernel the CPU runs (generic lanes, AVX2 lanes, the single form
- * state by state) is checked, for N that is and is
- * not a multiple of the 4 lanes, on three model variants (reference; tool and payload; drive
+ * The batched forms (irb140_*_batch) against the single forms, state by state, bit for bit:
+ * the lanes do the single form's operations in the same order, and nothing fuses a·b + c
+ * into one FMA on either side: the library is ISO C99 (CMAKE_C_EXTENSIONS OFF, -std=c99), in
+ * which GCC does not contract (-ffp-contract=off), so this holds with -march=native too
+ * (checked). Clang contracts within an expression by default; built so with FMA available,
+ * the comparison is within 1e-14 relative instead. Every kernel (generic lanes, AVX2 lanes when
+ * the CPU has AVX2, the single form state by state) is checked, for N that is and is not a
+ * multiple of the 4 lanes, on three model variants (reference; tool and payload; drive
  * terms), with angles over the joint ranges and over ±20 rad (every quadrant of sin/cos) and
  * one beyond 1e5 rad (the libm fallback). NaN/Inf states get the single form's code and
  * untouched outputs while the others are computed.
@@ -60,7 +61,7 @@ static void fill_states(test_rng *r, const irb140_model *m, int n)
 static void assert_same(const double *a, const double *b, int count, int fn, int k)
 {
     for (int i = 0; i < count; ++i) {
-#ifdef __FMA__
+#if defined(__clang__) && defined(__FMA__)
         const int same = fabs(a[i] - b[i]) <= 1e-14 * fmax(1.0, fabs(b[i]));
 #else
         const int same = memcmp(&a[i], &b[i], sizeof a[i]) == 0;

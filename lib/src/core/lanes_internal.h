@@ -7,7 +7,8 @@
  * rounding. GCC's and Clang's vector extensions compile it to one AVX register op inside a
  * function marked IRB140_TARGET_AVX2, to two SSE2 ops on any x86-64 and to NEON or scalar
  * code elsewhere; no intrinsics, no assembly. FMA is deliberately not enabled in the AVX2
- * target: contracting a·b + c would round differently from the single form.
+ * target: contracting a·b + c would round differently from the single form (the library's
+ * ISO C build does not contract anyway: GCC's -ffp-contract=off under -std=c99).
  *
  * Every batched file instantiates its block kernel twice (generic, AVX2) from one always-
  * inline body; irb140_internal_cpu_has_avx2() picks one at run time.

@@ -12,8 +12,8 @@
  * for SSE2 (two instructions per operation, IRB140_BATCH_GENERIC) measured 1.2-1.5x slower
  * than that on x86-64 (docs/performance.md); GENERIC stays selectable, the portable form of
  * the lane code for other CPUs and compilers with GCC's vector extensions.
- * Each state's result is the single form's, bit for bit in a build without FMA contraction
- * (the default flags; see docs/performance.md and tests/test_batch.c).
+ * Each state's result is the single form's, bit for bit: the same operations in the same
+ * order, and no FMA contraction in the library's ISO C build (tests/test_batch.c).
  *
  * Status: `status` (N ints, may be NULL) receives each state's code, as the single form
  * would return it: 0, IRB140_E_NONFINITE (a NaN/Inf input of that state) or, for ABA,

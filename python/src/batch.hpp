@@ -8,12 +8,15 @@
 #include <cstddef>
 #include <optional>
 #include <type_traits>
-#include <vector>
+#include <algorithm>
 
 namespace irb140py {
 
 /** On IRB140_E_NONFINITE: the first NaN/Inf of the inputs, for the message ("qd[2] = nan"). */
 std::string first_nonfinite(const InArray *in, const char *const *names, int count, npy_intp state, npy_intp dof);
+
+/** States per batched call (a multiple of the 4 lanes); the Python batch goes in chunks of it. */
+constexpr npy_intp BATCH_CHUNK = 256;
 
 /** The batched forms' workspace of this thread (12 KB, irb140/model/batch.h). */
 inline irb140_batch_data *batch_work()
@@ -57,10 +60,14 @@ nb::object map_states(const char *fn, const Model &model, const nb::handle (&arg
         std::optional<nb::gil_scoped_release> nogil;
         if (n >= GIL_FREE_BATCH) nogil.emplace();
         if constexpr (!std::is_same_v<std::decay_t<Batch>, std::nullptr_t>) {
-            std::vector<int> status((size_t)n);
-            for (int k = 0; k < NIN; ++k) p[k] = in[k].data;
-            if (batch((size_t)n, p, o, status.data()) != 0)
-                for (npy_intp i = 0; i < n && rc == 0; ++i) rc = status[(size_t)i], bad = i;
+            // chunks of BATCH_CHUNK states, the status on the stack: nothing allocated
+            int status[BATCH_CHUNK];
+            for (npy_intp first = 0; first < n && rc == 0; first += BATCH_CHUNK) {
+                const npy_intp count = std::min<npy_intp>(BATCH_CHUNK, n - first);
+                for (int k = 0; k < NIN; ++k) p[k] = in[k].data + first * dof;
+                if (batch((size_t)count, p, o + first * per, status) != 0)
+                    for (npy_intp i = 0; i < count && rc == 0; ++i) rc = status[i], bad = first + i;
+            }
         } else {
             for (npy_intp i = 0; i < n && rc == 0; ++i) {
                 for (int k = 0; k < NIN; ++k) p[k] = in[k].data + i * dof;

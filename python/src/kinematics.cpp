@@ -25,8 +25,8 @@ const char *const Q_QD[2] = {"q", "qd"};
 template <class Put>
 int fk_states(const Model &m, Data &d, size_t n, const double *q, double *o, npy_intp per, int *status, Put &&put)
 {
-    std::vector<irb140_transform> T(n);
-    const int rc = irb140_fk_batch(&m.m, batch_work(), n, q, T.data(), status);
+    irb140_transform T[BATCH_CHUNK];  // n <= BATCH_CHUNK (map_states' chunks)
+    const int rc = irb140_fk_batch(&m.m, batch_work(), n, q, T, status);
     for (size_t k = 0; k < n; ++k)
         if (status[k] == 0) put(T[k], o + (npy_intp)k * per);
     if (rc == 0 && n > 0) irb140_fk(&m.m, &d.d, q + (n - 1) * (size_t)m.m.dof, nullptr);

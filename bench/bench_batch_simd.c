@@ -3,7 +3,8 @@
  * random states (joint ranges, |q̇| < 2 rad/s, |q̈| < 5 rad/s²), as a loop of N single calls,
  * as one irb140_*_batch call on the generic kernel and on the AVX2 kernel (when the CPU has
  * it). The three run in interleaved rounds (single, generic, AVX2, single, ...) so that a
- * shared machine's load falls on all of them alike; medians over the rounds.
+ * shared machine's load falls on all of them alike; medians and minima over the rounds (the
+ * ratio of the minima is the quieter figure on a loaded machine).
  * Run pinned: taskset -c 1 build/bench/bench-batch-simd [rounds]
  */
 #include <stdio.h>
@@ -82,18 +83,22 @@ int main(int argc, char **argv)
             for (int way = 0; way < ways; ++way) t[fn][way][r] = pass_ns(fn, way, &m, &d, &w[way]);
 
     bench_print_machine();
-    printf("N = %d states per call, ns per state, median of %d interleaved rounds\n", N, rounds);
-    printf("%-6s %10s %10s %10s %9s %9s\n", "", "single", "generic", "avx2", "x generic", "x avx2");
+    printf("N = %d states per call, ns per state: median (min) of %d interleaved rounds\n", N, rounds);
+    printf("%-6s %16s %16s %16s %9s %9s %9s\n", "", "single", "generic", "avx2", "x generic", "x avx2",
+           "min/min");
     const char *names[4] = {"fk", "rnea", "crba", "aba"};
     for (int fn = 0; fn < 4; ++fn) {
-        double med[3] = {0, 0, 0};
+        double med[3] = {0, 0, 0}, lo[3] = {0, 0, 0};
         for (int way = 0; way < ways; ++way) {
             qsort(t[fn][way], (size_t)rounds, sizeof(double), cmp);
             med[way] = t[fn][way][rounds / 2];
+            lo[way] = t[fn][way][0];
         }
-        printf("%-6s %10.1f %10.1f ", names[fn], med[0], med[1]);
-        if (ways == 3) printf("%10.1f %8.2fx %8.2fx\n", med[2], med[0] / med[1], med[0] / med[2]);
-        else printf("%10s %8.2fx %9s\n", "-", med[0] / med[1], "-");
+        printf("%-6s %8.1f (%5.1f) %8.1f (%5.1f) ", names[fn], med[0], lo[0], med[1], lo[1]);
+        if (ways == 3)
+            printf("%8.1f (%5.1f) %8.2fx %8.2fx %8.2fx\n", med[2], lo[2], med[0] / med[1], med[0] / med[2],
+                   lo[0] / lo[2]);
+        else printf("%16s %8.2fx %9s %9s\n", "-", med[0] / med[1], "-", "-");
     }
     return 0;
 }

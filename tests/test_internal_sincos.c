@@ -1,4 +1,5 @@
 /* The library's own sincos against libm: within one ulp over every joint angle range. */
+#include <string.h>
 #include "testutil.h"
 #include "core/core_internal.h"
 
@@ -43,11 +44,36 @@ static void test_sincos_special_values(void **state)
     assert_true(isnan(s) && isnan(c));
 }
 
+/* The two-angle form (FK and the recursions' joint rotations use it) is the one-angle form
+ * on each half, bit for bit, including past 1e5 rad (libm) and non-finite angles. */
+static void test_sincos2_equals_sincos(void **state)
+{
+    (void)state;
+    test_rng r;
+    test_rng_seed(&r, 23);
+    for (int k = 0; k < 200000; ++k) {
+        irb140_pair x = {test_rng_uniform(&r, -20.0, 20.0), test_rng_uniform(&r, -4.0, 4.0)};
+        if (k == 1) x[1] = 3e5;
+        if (k == 2) x[0] = NAN;
+        irb140_pair s, c;
+        irb140_sincos2(x, &s, &c);
+        for (int l = 0; l < 2; ++l) {
+            double s1, c1;
+            irb140_sincos(x[l], &s1, &c1);
+            if (memcmp(&s1, &s[l], sizeof s1) || memcmp(&c1, &c[l], sizeof c1)) {
+                print_error("x = %.17g: sin %.17g vs %.17g, cos %.17g vs %.17g\n", x[l], s[l], s1, c[l], c1);
+                fail();
+            }
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sincos_matches_libm),
         cmocka_unit_test(test_sincos_special_values),
+        cmocka_unit_test(test_sincos2_equals_sincos),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -68,8 +68,30 @@ static inline void sym3_mul_v(const double I[6], const double x[3], double y[3])
  * ≡ 0 mod 4, two's complement for k < 0). Quadrant q gives (sin, cos) = (s, c), (c, −s),
  * (−s, −c), (−c, s): swap for odd q, negate sin for q & 2, cos for (q + 1) & 2, done on the
  * bits, since with random angles a branch on q mispredicts about every other call.
- * core/lanes_internal.h has the same operations for 4 angles at once (lanes_sincos).
+ * The reduction and the kernels are written once, as expressions (IRB140_SINCOS_*), which
+ * GCC's vector operators evaluate alike on one angle (irb140_sincos), two
+ * (irb140_sincos2) or four (lanes_sincos in core/lanes_internal.h): the same operations,
+ * the same results bit for bit.
  */
+#define IRB140_SINCOS_TWO_OVER_PI 6.36619772367581382433e-01
+#define IRB140_SINCOS_SHIFTER 6755399441055744.0 /* 1.5·2^52 */
+/* r = x − k·π/2 with π/2 in two parts: its first 33 bits, then the rest */
+#define IRB140_SINCOS_REDUCE(x, k) \
+    (((x) - (k) * 1.57079632673412561417e+00) - (k) * 6.07710050650619224932e-11)
+/* fdlibm __kernel_sin on r, z = r² */
+#define IRB140_SINCOS_SIN(r, z)                                                             \
+    ((r) + (r) * (z) * (-1.66666666666666324348e-01 +                                         \
+     (z) * (8.33333333332248946124e-03 + (z) * (-1.98412698298579493134e-04 +                 \
+     (z) * (2.75573137070700676789e-06 + (z) * (-2.50507602534068634195e-08 +                 \
+     (z) * 1.58969099521155010221e-10))))))
+/* fdlibm __kernel_cos's polynomial on z = r² ... */
+#define IRB140_SINCOS_COS_POLY(z)                                                           \
+    ((z) * (4.16666666666666019037e-02 + (z) * (-1.38888888888741095749e-03 +                 \
+     (z) * (2.48015872894767294178e-05 + (z) * (-2.75573143513906633035e-07 +                 \
+     (z) * (2.08757232129817482790e-09 + (z) * -1.13596475577881948265e-11))))))
+/* ... and its compensated finish, hz = z/2, w = 1 − hz */
+#define IRB140_SINCOS_COS(z, hz, w) ((w) + (((1.0 - (w)) - (hz)) + (z) * IRB140_SINCOS_COS_POLY(z)))
+
 static inline void irb140_sincos(double x, double *s, double *c)
 {
     if (!(fabs(x) < 1e5)) {
@@ -77,27 +99,14 @@ static inline void irb140_sincos(double x, double *s, double *c)
         *c = cos(x);
         return;
     }
-    static const double two_over_pi = 6.36619772367581382433e-01;
-    static const double pio2_1 = 1.57079632673412561417e+00;  /* first 33 bits of π/2 */
-    static const double pio2_1t = 6.07710050650619224932e-11; /* π/2 − pio2_1 */
-    static const double shifter = 6755399441055744.0;        /* 1.5·2^52 */
-    const double t = x * two_over_pi + shifter;
-    const double k = t - shifter;
+    const double t = x * IRB140_SINCOS_TWO_OVER_PI + IRB140_SINCOS_SHIFTER;
+    const double k = t - IRB140_SINCOS_SHIFTER;
     uint64_t quadrant;
     memcpy(&quadrant, &t, sizeof t);
     quadrant &= 3;
-    const double r = (x - k * pio2_1) - k * pio2_1t;
-    const double z = r * r;
-    /* fdlibm __kernel_sin / __kernel_cos coefficients */
-    const double sr = r + r * z * (-1.66666666666666324348e-01 +
-                      z * (8.33333333332248946124e-03 + z * (-1.98412698298579493134e-04 +
-                      z * (2.75573137070700676789e-06 + z * (-2.50507602534068634195e-08 +
-                      z * 1.58969099521155010221e-10)))));
-    const double cp = z * (4.16666666666666019037e-02 + z * (-1.38888888888741095749e-03 +
-                      z * (2.48015872894767294178e-05 + z * (-2.75573143513906633035e-07 +
-                      z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
-    const double hz = 0.5 * z, w = 1.0 - hz;
-    const double cr = w + (((1.0 - w) - hz) + z * cp);
+    const double r = IRB140_SINCOS_REDUCE(x, k);
+    const double z = r * r, hz = 0.5 * z, w = 1.0 - hz;
+    const double sr = IRB140_SINCOS_SIN(r, z), cr = IRB140_SINCOS_COS(z, hz, w);
     uint64_t sb, cb;
     memcpy(&sb, &sr, sizeof sb);
     memcpy(&cb, &cr, sizeof cb);
@@ -108,6 +117,35 @@ static inline void irb140_sincos(double x, double *s, double *c)
     memcpy(s, &so, sizeof so);
     memcpy(c, &co, sizeof co);
 }
+
+#if defined(__GNUC__) || defined(__clang__)
+/* Two doubles side by side: one SSE2 register on any x86-64. */
+typedef double irb140_pair __attribute__((vector_size(16)));
+typedef long long irb140_pair_i __attribute__((vector_size(16)));
+
+/* irb140_sincos of two angles at once (the same bit operations on each half). */
+static inline void irb140_sincos2(irb140_pair x, irb140_pair *s, irb140_pair *c)
+{
+    const irb140_pair t = x * IRB140_SINCOS_TWO_OVER_PI + IRB140_SINCOS_SHIFTER;
+    const irb140_pair k = t - IRB140_SINCOS_SHIFTER;
+    const irb140_pair_i quadrant = (irb140_pair_i)t & 3;
+    const irb140_pair r = IRB140_SINCOS_REDUCE(x, k);
+    const irb140_pair z = r * r, hz = 0.5 * z, w = 1.0 - hz;
+    const irb140_pair sr = IRB140_SINCOS_SIN(r, z), cr = IRB140_SINCOS_COS(z, hz, w);
+    const irb140_pair_i sb = (irb140_pair_i)sr, cb = (irb140_pair_i)cr;
+    const irb140_pair_i swap = -(quadrant & 1);
+    irb140_pair_i so = (sb & ~swap) | (cb & swap), co = (cb & ~swap) | (sb & swap);
+    so ^= (quadrant & 2) << 62;
+    co ^= ((quadrant + 1) & 2) << 62;
+    *s = (irb140_pair)so;
+    *c = (irb140_pair)co;
+    for (int l = 0; l < 2; ++l)
+        if (!(fabs(x[l]) < 1e5)) {
+            (*s)[l] = sin(x[l]);
+            (*c)[l] = cos(x[l]);
+        }
+}
+#endif
 
 static inline int all_finite(const double *x, int n)
 {

@@ -64,67 +64,44 @@ IRB140_INLINE void lanes_sym3_mul_v(const double I[6], const lanes x[3], lanes y
 }
 
 /*
- * irb140_sincos lane by lane, branch-free: the same reduction and kernels, with
- * nearbyint(v) as (v + 1.5·2^52) − 1.5·2^52 (the same integer in round-to-nearest for
- * |v| < 2^51) whose low mantissa bits are k mod 4 (1.5·2^52 ≡ 0 mod 4, two's complement for
- * negative k); the quadrant's swap and signs are selects. Lanes with |x| >= 1e5 (never a
- * joint angle) take the scalar function, which falls back to libm.
+ * irb140_sincos lane by lane (core_internal.h: the same reduction, kernel expressions and
+ * bit operations for the quadrant). For |x| < 1e5 only, where irb140_sincos does
+ * not fall back to libm: the batched forms leave states with larger angles to the single form
+ * (model/batch_internal.h).
  */
 IRB140_INLINE void lanes_sincos(lanes x, lanes *s, lanes *c)
 {
-    const lanes two_over_pi = lanes_of(6.36619772367581382433e-01);
-    const lanes pio2_1 = lanes_of(1.57079632673412561417e+00);
-    const lanes pio2_1t = lanes_of(6.07710050650619224932e-11);
-    const lanes shifter = lanes_of(6755399441055744.0); /* 1.5·2^52 */
-    const lanes t = x * two_over_pi + shifter;
-    const lanes k = t - shifter;
+    const lanes t = x * IRB140_SINCOS_TWO_OVER_PI + IRB140_SINCOS_SHIFTER;
+    const lanes k = t - IRB140_SINCOS_SHIFTER;
     const lanes_i quadrant = (lanes_i)t & 3;
-    const lanes r = (x - k * pio2_1) - k * pio2_1t;
-    const lanes z = r * r;
-    const lanes sr = r + r * z * (-1.66666666666666324348e-01 +
-                     z * (8.33333333332248946124e-03 + z * (-1.98412698298579493134e-04 +
-                     z * (2.75573137070700676789e-06 + z * (-2.50507602534068634195e-08 +
-                     z * 1.58969099521155010221e-10)))));
-    const lanes cp = z * (4.16666666666666019037e-02 + z * (-1.38888888888741095749e-03 +
-                     z * (2.48015872894767294178e-05 + z * (-2.75573143513906633035e-07 +
-                     z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
-    const lanes hz = 0.5 * z, w = 1.0 - hz;
-    const lanes cr = w + (((1.0 - w) - hz) + z * cp);
-    const lanes_i zero = {0, 0, 0, 0};
-    const lanes_i swap = (quadrant & 1) != zero;
-    const lanes_i neg_s = (quadrant & 2) != zero, neg_c = ((quadrant + 1) & 2) != zero;
-    const lanes s0 = lanes_select(swap, cr, sr), c0 = lanes_select(swap, sr, cr);
-    *s = lanes_select(neg_s, -s0, s0);
-    *c = lanes_select(neg_c, -c0, c0);
-    const lanes_i big = ~((x < lanes_of(1e5)) & (x > lanes_of(-1e5)));
-    if (big[0] | big[1] | big[2] | big[3]) {
-        for (int l = 0; l < IRB140_LANES; ++l)
-            if (big[l]) irb140_sincos(x[l], &(*s)[l], &(*c)[l]);
-    }
+    const lanes r = IRB140_SINCOS_REDUCE(x, k);
+    const lanes z = r * r, hz = 0.5 * z, w = 1.0 - hz;
+    const lanes sr = IRB140_SINCOS_SIN(r, z), cr = IRB140_SINCOS_COS(z, hz, w);
+    const lanes_i sb = (lanes_i)sr, cb = (lanes_i)cr;
+    const lanes_i swap = -(quadrant & 1);
+    lanes_i so = (sb & ~swap) | (cb & swap), co = (cb & ~swap) | (sb & swap);
+    so ^= (quadrant & 2) << 62;
+    co ^= ((quadrant + 1) & 2) << 62;
+    *s = (lanes)so;
+    *c = (lanes)co;
 }
 
 /*
- * Load lane l..l+3 of a block from n states stored one after the other (stride doubles
- * apart): out[j][l] = x[(first + l)·stride + j] for j < count. Lanes past n repeat the last
- * state, so that they compute something finite; `ok` (may be NULL) clears lanes to the
- * zero state where the state is not finite.
+ * Store a block back: x[(first + l)·stride + j] = in[j][l] for j < count, for the lanes l
+ * below n whose bit is set in `lanes_mask`.
  */
-IRB140_INLINE void lanes_load(const double *x, size_t first, size_t n, int stride, int count,
-                              const int ok[IRB140_LANES], lanes *out)
-{
-    for (int l = 0; l < IRB140_LANES; ++l) {
-        const size_t k = first + l < n ? first + l : n - 1;
-        const int use = !ok || ok[l];
-        for (int j = 0; j < count; ++j) out[j][l] = use ? x[k * (size_t)stride + j] : 0.0;
-    }
-}
-
-/* The inverse: x[(first + l)·stride + j] = in[j][l] for the lanes below n with ok[l]. */
 IRB140_INLINE void lanes_store(const lanes *in, size_t first, size_t n, int stride, int count,
-                               const int ok[IRB140_LANES], double *x)
+                               int lanes_mask, double *x)
 {
+    if (lanes_mask == 0xF && first + IRB140_LANES <= n) {
+        /* a full block: plain stores the compiler can schedule */
+        double *o = x + first * (size_t)stride;
+        for (int l = 0; l < IRB140_LANES; ++l)
+            for (int j = 0; j < count; ++j) o[l * stride + j] = in[j][l];
+        return;
+    }
     for (int l = 0; l < IRB140_LANES && first + l < n; ++l) {
-        if (!ok[l]) continue;
+        if (!(lanes_mask >> l & 1)) continue;
         for (int j = 0; j < count; ++j) x[(first + l) * (size_t)stride + j] = in[j][l];
     }
 }

@@ -11,6 +11,15 @@
  */
 #include "dynamics/dynamics_lanes.h"
 
+/* State k by the single form (the batch's SINGLE path, and its irregular states). */
+static int aba_one(const irb140_model *m, size_t k, const double *q, const double *qd,
+                   const double *tau, double *qdd)
+{
+    irb140_data data;
+    const size_t o = k * (size_t)m->dof;
+    return irb140_aba(m, &data, q + o, qd + o, tau + o, qdd + o);
+}
+
 #if IRB140_HAVE_LANES
 typedef struct aba_lanes {
     lanes_rot E[IRB140_MAX_DOF];
@@ -216,25 +225,26 @@ IRB140_INLINE int aba_blocks(const irb140_model *m, aba_lanes *b, size_t n, cons
                              const double *qd, const double *tau, double *qdd, int *status)
 {
     const int dof = m->dof;
-    const double *in[3] = {q, qd, tau};
+    const double *const in[3] = {q, qd, tau};
+    lanes *const dst[3] = {b->q, b->qd, b->tau};
     int rc = IRB140_OK;
     for (size_t first = 0; first < n; first += IRB140_LANES) {
-        int ok[IRB140_LANES];
-        irb140_internal_batch_finite(in, 3, dof, first, n, ok, status, &rc);
-        lanes_load(q, first, n, dof, dof, ok, b->q);
-        lanes_load(qd, first, n, dof, dof, ok, b->qd);
-        lanes_load(tau, first, n, dof, dof, ok, b->tau);
+        const int regular = irb140_internal_batch_load(m, in, 3, first, n, dst);
         lanes_joint_rotations(m, b->q, b->E);
         aba_lanes_velocity_pass(m, b);
         const lanes_i bad = aba_lanes_inertia_pass(m, b);
         aba_lanes_acceleration_pass(m, b);
+        int stored = regular;
+        for (int l = 0; l < IRB140_LANES; ++l)
+            if (bad[l]) stored &= ~(1 << l); /* some D_i <= 0 */
+        lanes_store(b->qdd, first, n, dof, dof, stored, qdd);
         for (int l = 0; l < IRB140_LANES && first + l < n; ++l) {
-            if (!ok[l] || !bad[l]) continue;
-            ok[l] = 0;
-            if (status) status[first + l] = IRB140_E_NOT_POSDEF;
-            if (!rc) rc = IRB140_E_NOT_POSDEF;
+            const size_t k = first + l;
+            const int code = stored >> l & 1 ? IRB140_OK
+                             : regular >> l & 1 ? IRB140_E_NOT_POSDEF
+                                                : aba_one(m, k, q, qd, tau, qdd);
+            irb140_internal_batch_status(status, k, code, &rc);
         }
-        lanes_store(b->qdd, first, n, dof, dof, ok, qdd);
     }
     return rc;
 }
@@ -266,13 +276,8 @@ int irb140_aba_batch(const irb140_model *m, irb140_batch_data *work, size_t n, c
     if (kernel == IRB140_BATCH_GENERIC) return aba_generic(m, b, n, q, qd, tau, qdd, status);
 #endif
     (void)kernel;
-    irb140_data data;
     int rc = IRB140_OK;
-    for (size_t k = 0; k < n; ++k) {
-        const size_t o = k * (size_t)m->dof;
-        const int r = irb140_aba(m, &data, q + o, qd + o, tau + o, qdd + o);
-        if (status) status[k] = r;
-        if (r && !rc) rc = r;
-    }
+    for (size_t k = 0; k < n; ++k)
+        irb140_internal_batch_status(status, k, aba_one(m, k, q, qd, tau, qdd), &rc);
     return rc;
 }

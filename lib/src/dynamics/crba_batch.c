@@ -9,6 +9,14 @@
  */
 #include "dynamics/dynamics_lanes.h"
 
+/* State k by the single form (the batch's SINGLE path, and its irregular states). */
+static int crba_one(const irb140_model *m, size_t k, const double *q, double *M)
+{
+    irb140_data data;
+    const int n = m->dof;
+    return irb140_crba(m, &data, q + k * (size_t)n, M + k * (size_t)(n * n));
+}
+
 #if IRB140_HAVE_LANES
 typedef struct crba_lanes {
     lanes_rot E[IRB140_MAX_DOF];
@@ -88,14 +96,16 @@ IRB140_INLINE int crba_blocks(const irb140_model *m, crba_lanes *b, size_t n, co
                               double *M, int *status)
 {
     const int dof = m->dof;
+    lanes *const dst[1] = {b->q};
     int rc = IRB140_OK;
     for (size_t first = 0; first < n; first += IRB140_LANES) {
-        int ok[IRB140_LANES];
-        irb140_internal_batch_finite(&q, 1, dof, first, n, ok, status, &rc);
-        lanes_load(q, first, n, dof, dof, ok, b->q);
+        const int regular = irb140_internal_batch_load(m, &q, 1, first, n, dst);
         lanes_joint_rotations(m, b->q, b->E);
         crba_block(m, b);
-        lanes_store(b->M, first, n, dof * dof, dof * dof, ok, M);
+        lanes_store(b->M, first, n, dof * dof, dof * dof, regular, M);
+        for (int l = 0; l < IRB140_LANES && first + l < n; ++l)
+            irb140_internal_batch_status(status, first + l,
+                                         regular >> l & 1 ? IRB140_OK : crba_one(m, first + l, q, M), &rc);
     }
     return rc;
 }
@@ -126,13 +136,7 @@ int irb140_crba_batch(const irb140_model *m, irb140_batch_data *work, size_t n, 
     if (kernel == IRB140_BATCH_GENERIC) return crba_generic(m, b, n, q, M, status);
 #endif
     (void)kernel;
-    irb140_data data;
     int rc = IRB140_OK;
-    for (size_t k = 0; k < n; ++k) {
-        const size_t o = k * (size_t)(m->dof * m->dof);
-        const int r = irb140_crba(m, &data, q + k * (size_t)m->dof, M + o);
-        if (status) status[k] = r;
-        if (r && !rc) rc = r;
-    }
+    for (size_t k = 0; k < n; ++k) irb140_internal_batch_status(status, k, crba_one(m, k, q, M), &rc);
     return rc;
 }

@@ -14,10 +14,15 @@
 void irb140_internal_joint_rotations(const irb140_model *m, irb140_data *data, const double *q)
 {
     const irb140_model_derived *d = &m->derived;
-    for (int i = 0; i < m->dof; ++i) {
-        double st, ct;
-        irb140_sincos(q[i] + m->link[i].theta_offset, &st, &ct);
-        joint_rotation(d->parent_ca[i], d->parent_sa[i], ct, st, data->E[i]);
+    const int n = m->dof;
+    /* two joints per irb140_sincos2 (one SSE2 instruction for both angles) */
+    for (int i = 0; i < n; i += 2) {
+        const irb140_pair th = {q[i] + m->link[i].theta_offset,
+                                i + 1 < n ? q[i + 1] + m->link[i + 1].theta_offset : 0.0};
+        irb140_pair st, ct;
+        irb140_sincos2(th, &st, &ct);
+        joint_rotation(d->parent_ca[i], d->parent_sa[i], ct[0], st[0], data->E[i]);
+        if (i + 1 < n) joint_rotation(d->parent_ca[i + 1], d->parent_sa[i + 1], ct[1], st[1], data->E[i + 1]);
     }
 }
 

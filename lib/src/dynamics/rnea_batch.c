@@ -10,6 +10,15 @@
  */
 #include "dynamics/dynamics_lanes.h"
 
+/* State k by the single form (the batch's SINGLE path, and its irregular states). */
+static int rnea_one(const irb140_model *m, size_t k, const double *q, const double *qd,
+                    const double *qdd, double *tau)
+{
+    irb140_data data;
+    const size_t o = k * (size_t)m->dof;
+    return irb140_rnea(m, &data, q + o, qd + o, qdd + o, tau + o);
+}
+
 #if IRB140_HAVE_LANES
 /* The block's per-link quantities, in the workspace's scratch. */
 typedef struct rnea_lanes {
@@ -104,19 +113,20 @@ IRB140_INLINE int rnea_blocks(const irb140_model *m, rnea_lanes *b, size_t n, co
                               const double *qd, const double *qdd, double *tau, int *status)
 {
     const int dof = m->dof;
-    const double *in[3] = {q, qd, qdd};
+    const double *const in[3] = {q, qd, qdd};
+    lanes *const dst[3] = {b->q, b->qd, b->qdd};
     int rc = IRB140_OK;
     for (size_t first = 0; first < n; first += IRB140_LANES) {
-        int ok[IRB140_LANES];
-        irb140_internal_batch_finite(in, 3, dof, first, n, ok, status, &rc);
-        lanes_load(q, first, n, dof, dof, ok, b->q);
-        lanes_load(qd, first, n, dof, dof, ok, b->qd);
-        lanes_load(qdd, first, n, dof, dof, ok, b->qdd);
+        const int regular = irb140_internal_batch_load(m, in, 3, first, n, dst);
         lanes_joint_rotations(m, b->q, b->E);
         rnea_forward_pass(m, b);
         for (int i = 0; i < dof; ++i) rnea_body_wrench(m, b, i);
         rnea_backward_pass(m, b);
-        lanes_store(b->tau, first, n, dof, dof, ok, tau);
+        lanes_store(b->tau, first, n, dof, dof, regular, tau);
+        for (int l = 0; l < IRB140_LANES && first + l < n; ++l)
+            irb140_internal_batch_status(
+                status, first + l,
+                regular >> l & 1 ? IRB140_OK : rnea_one(m, first + l, q, qd, qdd, tau), &rc);
     }
     return rc;
 }
@@ -148,13 +158,8 @@ int irb140_rnea_batch(const irb140_model *m, irb140_batch_data *work, size_t n, 
     if (kernel == IRB140_BATCH_GENERIC) return rnea_generic(m, b, n, q, qd, qdd, tau, status);
 #endif
     (void)kernel;
-    irb140_data data;
     int rc = IRB140_OK;
-    for (size_t k = 0; k < n; ++k) {
-        const size_t o = k * (size_t)m->dof;
-        const int r = irb140_rnea(m, &data, q + o, qd + o, qdd + o, tau + o);
-        if (status) status[k] = r;
-        if (r && !rc) rc = r;
-    }
+    for (size_t k = 0; k < n; ++k)
+        irb140_internal_batch_status(status, k, rnea_one(m, k, q, qd, qdd, tau), &rc);
     return rc;
 }

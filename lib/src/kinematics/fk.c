@@ -16,11 +16,10 @@
  * y = (R01, R11), z = (R02, R12), p01 = (p0, p1)), one SSE2 operation for both rows, and
  * row 2 alone; each row gets exactly the operations of the step above.
  */
-#if defined(__GNUC__) || defined(__clang__)
-typedef double fk_pair __attribute__((vector_size(16)));
-#else
+#if !defined(__GNUC__) && !defined(__clang__)
 #error "fk.c needs GCC's or Clang's vector extensions (any target: they fall back to scalar code)"
 #endif
+typedef irb140_pair fk_pair;
 typedef struct fk_chain {
     fk_pair x, y, z, p01;
     double x2, y2, z2, p2;
@@ -62,17 +61,24 @@ int irb140_fk(const irb140_model *m, irb140_data *data, const double *q, irb140_
     irb140_transform *F = data->frame;
     static const irb140_transform identity = {{1, 0, 0, 0, 1, 0, 0, 0, 1}, {0, 0, 0}};
     F[0] = identity;
+    /* every joint's sin and cos first, two joints per irb140_sincos2 (off the chain's path) */
+    double st[IRB140_MAX_DOF + 1], ct[IRB140_MAX_DOF + 1];
+    for (int i = 0; i < n; i += 2) {
+        const irb140_pair th = {q[i] + m->link[i].theta_offset,
+                                i + 1 < n ? q[i + 1] + m->link[i + 1].theta_offset : 0.0};
+        irb140_pair s2, c2;
+        irb140_sincos2(th, &s2, &c2);
+        st[i] = s2[0]; st[i + 1] = s2[1];
+        ct[i] = c2[0]; ct[i + 1] = c2[1];
+    }
     /* frame 1 from the identity: R_1 = Rz(θ_1)·Rx(α_1), p_1 = (a c, a s, d) */
-    double st, ct;
-    irb140_sincos(q[0] + m->link[0].theta_offset, &st, &ct);
     const double ca = m->derived.ca[0], sa = m->derived.sa[0], a = m->link[0].a;
-    fk_chain c = {{ct, st}, {ca * -st, ca * ct}, {-sa * -st, -sa * ct}, {a * ct, a * st},
-                  0.0, sa, ca, m->link[0].d};
+    fk_chain c = {{ct[0], st[0]}, {ca * -st[0], ca * ct[0]}, {-sa * -st[0], -sa * ct[0]},
+                  {a * ct[0], a * st[0]}, 0.0, sa, ca, m->link[0].d};
     fk_store(&c, &F[1]);
     for (int i = 1; i < n; ++i) {
         const irb140_link *l = &m->link[i];
-        irb140_sincos(q[i] + l->theta_offset, &st, &ct);
-        fk_step(&c, st, ct, m->derived.ca[i], m->derived.sa[i], l->d, l->a);
+        fk_step(&c, st[i], ct[i], m->derived.ca[i], m->derived.sa[i], l->d, l->a);
         fk_store(&c, &F[i + 1]);
     }
     const double L = m->tool_length;

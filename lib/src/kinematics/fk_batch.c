@@ -6,6 +6,13 @@
 #include "kinematics/kinematics_internal.h"
 #include "model/batch_internal.h"
 
+/* State k by the single form (the batch's SINGLE path, and its irregular states). */
+static int fk_one(const irb140_model *m, size_t k, const double *q, irb140_transform *tool)
+{
+    irb140_data data;
+    return irb140_fk(m, &data, q + k * (size_t)m->dof, &tool[k]);
+}
+
 #if IRB140_HAVE_LANES
 /* The tool frames of one block: T[0..8] = R, T[9..11] = p, as irb140_transform. */
 IRB140_INLINE void fk_block(const irb140_model *m, const lanes *q, lanes T[12])
@@ -38,15 +45,16 @@ IRB140_INLINE void fk_block(const irb140_model *m, const lanes *q, lanes T[12])
 IRB140_INLINE int fk_blocks(const irb140_model *m, size_t n, const double *q,
                             irb140_transform *tool, int *status)
 {
-    const int dof = m->dof;
     int rc = IRB140_OK;
     for (size_t first = 0; first < n; first += IRB140_LANES) {
-        int ok[IRB140_LANES];
-        irb140_internal_batch_finite(&q, 1, dof, first, n, ok, status, &rc);
         lanes ql[IRB140_MAX_DOF], T[12];
-        lanes_load(q, first, n, dof, dof, ok, ql);
+        lanes *const dst[1] = {ql};
+        const int regular = irb140_internal_batch_load(m, &q, 1, first, n, dst);
         fk_block(m, ql, T);
-        lanes_store(T, first, n, 12, 12, ok, tool[0].R);
+        lanes_store(T, first, n, 12, 12, regular, tool[0].R);
+        for (int l = 0; l < IRB140_LANES && first + l < n; ++l)
+            irb140_internal_batch_status(status, first + l,
+                                         regular >> l & 1 ? IRB140_OK : fk_one(m, first + l, q, tool), &rc);
     }
     return rc;
 }
@@ -76,13 +84,7 @@ int irb140_fk_batch(const irb140_model *m, irb140_batch_data *work, size_t n, co
     if (kernel == IRB140_BATCH_GENERIC) return fk_generic(m, n, q, tool, status);
 #endif
     (void)kernel;
-    /* the single form, state by state */
-    irb140_data data;
     int rc = IRB140_OK;
-    for (size_t k = 0; k < n; ++k) {
-        const int r = irb140_fk(m, &data, q + k * (size_t)m->dof, &tool[k]);
-        if (status) status[k] = r;
-        if (r && !rc) rc = r;
-    }
+    for (size_t k = 0; k < n; ++k) irb140_internal_batch_status(status, k, fk_one(m, k, q, tool), &rc);
     return rc;
 }

@@ -17,16 +17,17 @@ static int fk_one(const irb140_model *m, size_t k, const double *q, irb140_trans
 /* The tool frames of one block: T[0..8] = R, T[9..11] = p, as irb140_transform. */
 IRB140_INLINE void fk_block(const irb140_model *m, const lanes *q, lanes T[12])
 {
-    lanes st, ct;
-    lanes_sincos(q[0] + m->link[0].theta_offset, &st, &ct);
+    /* every joint's sin and cos first (off the chain's path), as in fk.c */
+    lanes sn[IRB140_MAX_DOF], cs[IRB140_MAX_DOF];
+    for (int i = 0; i < m->dof; ++i) lanes_sincos(q[i] + m->link[i].theta_offset, &sn[i], &cs[i]);
     const double ca0 = m->derived.ca[0], sa0 = m->derived.sa[0], a0 = m->link[0].a;
     /* frame 1 from the identity, as in fk.c */
-    lanes R[9] = {ct, ca0 * -st, -sa0 * -st, st, ca0 * ct, -sa0 * ct, lanes_of(0.0), lanes_of(sa0),
-                  lanes_of(ca0)};
-    lanes p[3] = {a0 * ct, a0 * st, lanes_of(m->link[0].d)};
+    lanes R[9] = {cs[0], ca0 * -sn[0], -sa0 * -sn[0], sn[0], ca0 * cs[0], -sa0 * cs[0], lanes_of(0.0),
+                  lanes_of(sa0), lanes_of(ca0)};
+    lanes p[3] = {a0 * cs[0], a0 * sn[0], lanes_of(m->link[0].d)};
     for (int i = 1; i < m->dof; ++i) {
         const irb140_link *l = &m->link[i];
-        lanes_sincos(q[i] + l->theta_offset, &st, &ct);
+        const lanes st = sn[i], ct = cs[i];
         const double ca = m->derived.ca[i], sa = m->derived.sa[i];
         /* R_{i+1} = R_i·Rz(θ)·Rx(α), row by row as in fk.c's fk_step */
         for (int r = 0; r < 3; ++r) {

@@ -9,7 +9,7 @@
  * 4 states side by side in this workspace (structure of arrays), so that each operation of
  * the algorithm is one AVX2 instruction for 4 states when the CPU has AVX2 (checked at run
  * time). Without AVX2 the call runs the single form state by state: the same lanes compiled
- * for SSE2 (two instructions per operation, IRB140_BATCH_GENERIC) measured 1.2-1.5x slower
+ * for SSE2 (two instructions per operation, IRB140_BATCH_GENERIC) measured 1.6-1.9x slower
  * than that on x86-64 (docs/performance.md); GENERIC stays selectable, the portable form of
  * the lane code for other CPUs and compilers with GCC's vector extensions.
  * Each state's result is the single form's, bit for bit: the same operations in the same

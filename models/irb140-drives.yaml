@@ -38,24 +38,24 @@ profiles:
       - {gear_ratio: 118, torque_constant: 0.43, rotor_inertia: 1.2e-4, viscous: 6.0, coulomb: 9.0,
          coulomb_velocity: 0.005, current_limit: 5.5, current_time_constant: 2.0e-4,
          encoder_counts: 131072, current_lsb: 0.005, current_noise: 0.010,
-         rated_torque: 1, position_gain: 50, velocity_gain: 300, velocity_integral_time: 0.02}
+         rated_torque: 1, position_gain: 144.5, velocity_gain: 5616, velocity_integral_time: 0.006922}
       - {gear_ratio: 118, torque_constant: 0.43, rotor_inertia: 1.2e-4, viscous: 6.0, coulomb: 10.0,
          coulomb_velocity: 0.005, current_limit: 5.5, current_time_constant: 2.0e-4,
          encoder_counts: 131072, current_lsb: 0.005, current_noise: 0.010,
-         rated_torque: 1, position_gain: 50, velocity_gain: 400, velocity_integral_time: 0.02}
+         rated_torque: 1, position_gain: 300.3, velocity_gain: 8562, velocity_integral_time: 0.00333}
       - {gear_ratio: 110, torque_constant: 0.32, rotor_inertia: 6.0e-5, viscous: 3.5, coulomb: 6.0,
          coulomb_velocity: 0.005, current_limit: 7.0, current_time_constant: 2.0e-4,
          encoder_counts: 131072, current_lsb: 0.005, current_noise: 0.010,
-         rated_torque: 1, position_gain: 50, velocity_gain: 100, velocity_integral_time: 0.02}
+         rated_torque: 1, position_gain: 355, velocity_gain: 1941, velocity_integral_time: 0.002817}
       - {gear_ratio: 80, torque_constant: 0.12, rotor_inertia: 1.2e-5, viscous: 0.40, coulomb: 0.50,
          coulomb_velocity: 0.005, current_limit: 1.5, current_time_constant: 1.5e-4,
          encoder_counts: 131072, current_lsb: 0.001, current_noise: 0.003,
-         rated_torque: 0.1, position_gain: 50, velocity_gain: 3, velocity_integral_time: 0.02}
+         rated_torque: 0.1, position_gain: 437, velocity_gain: 147.6, velocity_integral_time: 0.002288}
       - {gear_ratio: 81, torque_constant: 0.12, rotor_inertia: 1.2e-5, viscous: 0.40, coulomb: 0.50,
          coulomb_velocity: 0.005, current_limit: 1.5, current_time_constant: 1.5e-4,
          encoder_counts: 131072, current_lsb: 0.001, current_noise: 0.003,
-         rated_torque: 0.1, position_gain: 50, velocity_gain: 0.5, velocity_integral_time: 0.02}
+         rated_torque: 0.1, position_gain: 437.3, velocity_gain: 138.4, velocity_integral_time: 0.002287}
       - {gear_ratio: 50, torque_constant: 0.12, rotor_inertia: 8.0e-6, viscous: 0.15, coulomb: 0.25,
          coulomb_velocity: 0.005, current_limit: 1.0, current_time_constant: 1.5e-4,
          encoder_counts: 131072, current_lsb: 0.001, current_noise: 0.003,
-         rated_torque: 0.1, position_gain: 50, velocity_gain: 0.002, velocity_integral_time: 0.02}
+         rated_torque: 0.1, position_gain: 437.3, velocity_gain: 35, velocity_integral_time: 0.002287}

@@ -69,7 +69,7 @@ void plant_axis_controlword(plant_axis *a)
     const irb140_drive_state before = sm->state;
     irb140_drive_sm_control(sm, a->o.controlword & IRB140_CW_VALID_MASK); /* illegal: state kept */
     if (sm->state == IRB140_DS_OPERATION_ENABLED && before != IRB140_DS_OPERATION_ENABLED) {
-        a->integral = 0; /* enabling starts the loops afresh */
+        plant_drives_set_loop(a->d, a->joint, 0, NULL, NULL); /* enabling starts the loops afresh */
         a->have_prev = 0;
     }
     if (before == IRB140_DS_FAULT && sm->state != IRB140_DS_FAULT) a->heartbeat_lost = 0;
@@ -89,31 +89,6 @@ static double interpolation_s(const irb140_cia402_objects *o)
     return o->interpolation_value * pow(10.0, o->interpolation_index);
 }
 
-/* CSP/CSV: the velocity reference (rad/s, joint side); halt: 0. A CSP target is the position
-   for the next SYNC, the end of this period: the feed-forward moves there at its speed and
-   the P term corrects against the previous target, where the axis should be now. */
-static double velocity_reference(plant_axis *a, int mode, double q, int halted)
-{
-    if (halted) return 0.0;
-    double v = plant_axis_rad_of_inc(a, a->o.velocity_offset);
-    if (mode == IRB140_402_MODE_CSV) return v + plant_axis_rad_of_inc(a, a->o.target_velocity);
-    const double target = plant_axis_rad_of_inc(a, a->o.target_position);
-    const double t = interpolation_s(&a->o);
-    const double now = a->have_prev ? a->prev_target : target;
-    if (a->have_prev && t > 0) v += (target - a->prev_target) / t;
-    a->prev_target = target;
-    a->have_prev = 1;
-    return v + a->kp * (now - q);
-}
-
-/* PI velocity loop: K_v·e + (K_v/T_i)·∫e, the integral held while the torque is clamped. */
-static double velocity_loop(plant_axis *a, double v_ref, double qd)
-{
-    const double e = v_ref - qd;
-    if (a->ti > 0 && !a->limited) a->integral += a->kv / a->ti * e * a->period;
-    return a->kv * e + a->integral;
-}
-
 static double clamp_torque(plant_axis *a, double tau)
 {
     const double max = plant_axis_joint_torque_of_permille(a, a->o.max_torque);
@@ -121,25 +96,47 @@ static double clamp_torque(plant_axis *a, double tau)
     return a->limited ? copysign(max, tau) : tau;
 }
 
+/* CSP/CSV/halt: this SYNC's setpoint to the drive's loop (drive_loop.h), joint side. A CSP
+   target is the position for the next SYNC: the loop interpolates from the previous target
+   (where the axis should be now) to it over 0x60C2. */
+static void loop_setpoint(plant_axis *a, int mode, int halted)
+{
+    const double target = plant_axis_rad_of_inc(a, a->o.target_position);
+    irb140_drive_setpoint sp = {.mode = mode == IRB140_402_MODE_CSV ? IRB140_LOOP_VELOCITY : IRB140_LOOP_POSITION,
+                                .halted = halted,
+                                .q0 = a->have_prev ? a->prev_target : target,
+                                .q1 = target,
+                                .v = plant_axis_rad_of_inc(a, a->o.target_velocity),
+                                .v_off = plant_axis_rad_of_inc(a, a->o.velocity_offset),
+                                .tau_off = plant_axis_joint_torque_of_permille(a, a->o.torque_offset),
+                                .period = interpolation_s(&a->o)};
+    if (mode == IRB140_402_MODE_CSP && !halted) a->prev_target = target, a->have_prev = 1;
+    else a->have_prev = 0;
+    if (halted) sp.mode = IRB140_LOOP_VELOCITY;
+    const irb140_drive_loop_gains g = {a->kp, a->kv, a->ti, plant_axis_joint_torque_of_permille(a, a->o.max_torque)};
+    plant_drives_set_loop(a->d, a->joint, 1, &g, &sp);
+}
+
 uint16_t plant_axis_command(plant_axis *a, double q, double qd)
 {
+    (void)q, (void)qd; /* the loops read the state at their own rate */
     plant_drives *d = a->d;
     if (!irb140_drive_sm_torque_enabled(sm_of(a))) {
         d->i_cmd[a->joint] = 0;
-        a->integral = 0, a->have_prev = 0;
+        a->have_prev = 0;
+        plant_drives_set_loop(d, a->joint, 0, NULL, NULL);
         return 0;
     }
     const int mode = mode_now(a);
     const int halted = (a->o.controlword & IRB140_402_CW_HALT) != 0;
-    double tau;
-    if (mode == IRB140_402_MODE_CST && !halted) {
-        tau = plant_axis_joint_torque_of_permille(a, (double)a->o.target_torque + a->o.torque_offset);
-    } else {
-        if (mode == IRB140_402_MODE_CST) a->have_prev = 0;
-        tau = velocity_loop(a, velocity_reference(a, mode, q, halted), qd);
-        if (!halted) tau += plant_axis_joint_torque_of_permille(a, a->o.torque_offset);
+    a->limited = d->loop_on[a->joint] && d->loop[a->joint].limited;
+    if (mode != IRB140_402_MODE_CST || halted) {
+        loop_setpoint(a, mode, halted);
+        return 0;
     }
-    tau = clamp_torque(a, tau);
+    plant_drives_set_loop(d, a->joint, 0, NULL, NULL);
+    a->have_prev = 0;
+    const double tau = clamp_torque(a, plant_axis_joint_torque_of_permille(a, (double)a->o.target_torque + a->o.torque_offset));
     const double i = irb140_drive_current_of_torque(a->p, tau);
     if (a->p->current_limit > 0 && fabs(i) > 2.0 * a->p->current_limit) {
         plant_drives_fault(d, a->joint, IRB140_EMCY_OVER_CURRENT);

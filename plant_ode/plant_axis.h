@@ -12,12 +12,14 @@
  * bus, motor side): τ_joint = N · value/1000 · rated. 0x6078 in per mille of 0x6075 = the
  * rated torque's current, rated/k_t.
  *
- * Loops at the plant's period T, evaluated once per period from the state at its start
- * (zero-order hold, as a drive's position/velocity loops around its current loop):
- *   CST:  τ = N·(0x6071 + 0x60B2)‰·rated
+ * Loops: CST sets the current at the SYNC, τ = N·(0x6071 + 0x60B2)‰·rated. CSP and CSV
+ * latch a setpoint at the SYNC for the drive's cascaded loops (lib drive_loop.h), which run at
+ * the drive file's loop_rate (default 8 kHz) inside the plant's ODE steps (plant_drives.h):
  *   CSV:  v_ref = 0x60FF + 0x60B1,  τ = K_v·(v_ref − q̇) + (K_v/T_i)·∫(v_ref − q̇)dt + 0x60B2
- *   CSP:  v_ref = (q_tgt,k − q_tgt,k−1)/0x60C2 + 0x60B1 + K_p·(q_tgt,k−1 − q), then as CSV
- *         (q_tgt,k is the position for the end of this period, the next SYNC)
+ *   CSP:  q_ref(t) = q_tgt,k−1 + (q_tgt,k − q_tgt,k−1)·t/0x60C2, t since SYNC k;
+ *         v_ref = (q_tgt,k − q_tgt,k−1)/0x60C2 + 0x60B1 + K_p·(q_ref(t) − q), then as CSV
+ *         (q_tgt,k is the position for the next SYNC; the first target after enabling or a
+ *         mode change has no predecessor: q_ref = q_tgt,k, no velocity feed-forward)
  * Halt (control word bit 8): v_ref = 0 in every mode, no feed-forward; status bit 10 when
  * |q̇| < 1 mrad/s. |τ_motor| is limited to 0x6072 (status bit 11), by default the model's
  * tau_max (so the drive never clips what the arm may take).
@@ -52,7 +54,6 @@ typedef struct plant_axis {
     double q_min, q_max;          /* rad */
     double period;                /* s */
     double kp, kv, ti;
-    double integral;              /* N·m at the joint: the PI's integral term */
     double prev_target;           /* rad: the last CSP target */
     int have_prev;
     double fe_time;               /* s beyond the following-error window */

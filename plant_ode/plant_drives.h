@@ -5,6 +5,7 @@
 #include "irb140/irb140.h"
 #include "irb140/drive/drive.h"
 #include "irb140/drive/drive_protocol.h"
+#include "irb140/drive/drive_loop.h"
 
 typedef struct plant_drives {
     int dof;
@@ -22,6 +23,19 @@ typedef struct plant_drives {
     int use_armature;
     const irb140_model *model;          /* rigid-body model without drive terms           */
     irb140_data data;
+    /* The CiA 402 drives' own loops (drive_loop.h) at T_d = 1/loop_rate, inside the ODE steps:
+       when an ODE step h < T_d, the loop runs on the step that starts a drive period; when
+       h >= T_d, it is sub-stepped n = h/T_d times on the motor side (sub_step_motor()). */
+    int loop_on[IRB140_MAX_DOF];        /* the current command comes from the loop (CSP/CSV) */
+    irb140_drive_loop_gains gains[IRB140_MAX_DOF];
+    irb140_drive_setpoint setpoint[IRB140_MAX_DOF];
+    irb140_drive_loop loop[IRB140_MAX_DOF];
+    double loop_dt[IRB140_MAX_DOF];     /* s, T_d                                        */
+    double loop_clock[IRB140_MAX_DOF];  /* s into the present drive period               */
+    double tau_rest[IRB140_MAX_DOF];    /* N·m: the rest of the arm's torque on the joint,
+                                           from the last ODE step (motor-side sub-steps)  */
+    double qd_start[IRB140_MAX_DOF], h_last; /* the last ODE step's start velocity and length */
+    unsigned long long loop_ticks;      /* loop evaluations (all joints)                 */
 } plant_drives;
 
 void plant_drives_init(plant_drives *d, const irb140_model *model,
@@ -31,6 +45,10 @@ void plant_drives_init(plant_drives *d, const irb140_model *model,
 uint16_t plant_drives_command(plant_drives *d, int i, const irb140_drive_command *cmd);
 /* Torques for one inner step of dt at state (q, qd); advances the current loops. */
 void plant_drives_torques(plant_drives *d, const double *q, const double *qd, double dt, double *tau);
+/* A SYNC's setpoint for joint i's loop (on = 0: the latched current, CST): the drive period
+   and the interpolation restart. */
+void plant_drives_set_loop(plant_drives *d, int i, int on, const irb140_drive_loop_gains *g,
+                           const irb140_drive_setpoint *sp);
 /* Fault joint i (or all with i < 0) with an EMCY code; brakes engage. */
 void plant_drives_fault(plant_drives *d, int i, uint16_t code);
 /* After a period: finish fault reactions, update brakes from the states. */

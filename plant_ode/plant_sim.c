@@ -48,7 +48,15 @@ void plant_sim_set_integrator(plant_sim *s, plant_integrator k)
 
 const char *plant_integrator_name(plant_integrator k) { return k == PLANT_RICHARDSON ? "richardson" : "euler"; }
 
-/* n dWorldSteps of h from the arm's current state; s->qd follows per step. */
+static int loops_on(const plant_drives *d)
+{
+    for (int i = 0; i < d->dof; ++i)
+        if (d->loop_on[i]) return 1;
+    return 0;
+}
+
+/* n dWorldSteps of h from the arm's current state; s->qd follows per step, and s->q too when
+   a drive runs its own position loop (plant_drives.h: the loops read q every drive period). */
 static void euler_steps(plant_sim *s, int n, double h)
 {
     double tau[IRB140_MAX_DOF];
@@ -58,7 +66,8 @@ static void euler_steps(plant_sim *s, int n, double h)
                 plant_arm_armature(s->arm, i, s->drives.armature[i], h);
         plant_drives_torques(&s->drives, s->q, s->qd, h, tau);
         plant_arm_step(s->arm, tau, h);
-        plant_arm_velocities(s->arm, s->qd);
+        if (loops_on(&s->drives)) plant_arm_state(s->arm, s->q, s->qd);
+        else plant_arm_velocities(s->arm, s->qd);
     }
 }
 
@@ -90,16 +99,17 @@ void plant_sim_period(plant_sim *s)
            joint state and drive state; the drive outputs reported are the fine run's. */
         plant_arm_snapshot start, coarse, fine;
         double q0[IRB140_MAX_DOF], qd0[IRB140_MAX_DOF];
-        irb140_drive_model_state dv0[IRB140_MAX_DOF];
+        static plant_drives d0; /* the drives' state (loops included) at the start; one sim per process */
         plant_arm_save(s->arm, &start);
         memcpy(q0, s->q, sizeof q0);
         memcpy(qd0, s->qd, sizeof qd0);
-        memcpy(dv0, s->drives.dv, sizeof dv0);
+        d0 = s->drives;
         euler_steps(s, s->substeps, s->inner_dt);
         plant_arm_save(s->arm, &coarse);
         plant_arm_restore(s->arm, &start);
+        memcpy(s->q, q0, sizeof q0);
         memcpy(s->qd, qd0, sizeof qd0);
-        memcpy(s->drives.dv, dv0, sizeof dv0);
+        s->drives = d0;
         euler_steps(s, 2 * s->substeps, 0.5 * s->inner_dt);
         plant_arm_state(s->arm, s->q, s->qd);
         if (!nonsmooth(s, q0, qd0)) {

@@ -53,14 +53,14 @@ int irb140_drive_profile_validate(const irb140_drive_profile *p, irb140_error *e
                             j->coulomb, j->coulomb_velocity, j->current_limit,
                             j->current_time_constant, j->encoder_counts, j->current_lsb,
                             j->current_noise, j->rated_torque, j->position_gain, j->velocity_gain,
-                            j->velocity_integral_time};
+                            j->velocity_integral_time, j->loop_rate};
         static const char *const names[] = {"gear_ratio", "torque_constant", "rotor_inertia",
                                             "viscous", "coulomb", "coulomb_velocity",
                                             "current_limit", "current_time_constant",
                                             "encoder_counts", "current_lsb", "current_noise",
                                             "rated_torque", "position_gain", "velocity_gain",
-                                            "velocity_integral_time"};
-        for (int k = 0; k < 15; ++k) {
+                                            "velocity_integral_time", "loop_rate"};
+        for (int k = 0; k < 16; ++k) {
             if (!isfinite(v[k])) return bad(err, i, names[k], "not a finite number", v[k]);
             if (v[k] < 0) return bad(err, i, names[k], "must not be negative", v[k]);
         }

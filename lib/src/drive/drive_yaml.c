@@ -34,8 +34,8 @@ static yaml_node_t *lookup(const irb140_yaml_reader *r, const yaml_node_t *map, 
 static const char *const JOINT_KEYS[] = {
     "gear_ratio", "torque_constant", "rotor_inertia", "viscous", "coulomb", "coulomb_velocity",
     "current_limit", "current_time_constant", "encoder_counts", "current_lsb", "current_noise",
-    "rated_torque", "position_gain", "velocity_gain", "velocity_integral_time"};
-enum { NJOINT_KEYS = 15, REQUIRED_JOINT_KEYS = 0x103 /* gear_ratio, torque_constant, encoder_counts */ };
+    "rated_torque", "position_gain", "velocity_gain", "velocity_integral_time", "loop_rate"};
+enum { NJOINT_KEYS = 16, REQUIRED_JOINT_KEYS = 0x103 /* gear_ratio, torque_constant, encoder_counts */ };
 
 static double *joint_field(irb140_drive_params *j, int k)
 {
@@ -43,7 +43,7 @@ static double *joint_field(irb140_drive_params *j, int k)
                    &j->coulomb, &j->coulomb_velocity, &j->current_limit,
                    &j->current_time_constant, &j->encoder_counts, &j->current_lsb,
                    &j->current_noise, &j->rated_torque, &j->position_gain, &j->velocity_gain,
-                   &j->velocity_integral_time};
+                   &j->velocity_integral_time, &j->loop_rate};
     return f[k];
 }
 

@@ -50,7 +50,10 @@ typedef struct irb140_drive_params {
     double position_gain;         /**< 1/s: CSP velocity reference += K_p·(q_target − q)     */
     double velocity_gain;         /**< N·m·s/rad at the joint: PI velocity loop's K_v        */
     double velocity_integral_time; /**< s: the PI velocity loop's T_i (0 = no integral)    */
+    double loop_rate;             /**< Hz: the drive's position/velocity loops (drive_loop.h), 0 = 8 kHz */
 } irb140_drive_params;
+
+#define IRB140_DRIVE_DEFAULT_LOOP_RATE 8000.0 /* Hz */
 
 typedef struct irb140_drive_profile {
     char name[32];

@@ -9,8 +9,13 @@
 # range +-32.767 x rated covers tau_max / gear_ratio, and the LSB rated/1000 is 1e-4 of axes
 # 1-3's 150 N*m and 3e-5 of the wrist's 8.6 N*m in the ideal profile, below the controllers'
 # tracking errors); position_gain 1/s (CSP: P position loop); velocity_gain N*m*s/rad at the
-# joint and velocity_integral_time s (PI velocity loop, CSP and CSV): K_v*T/J about 0.2 at
-# 1 kHz for each joint's smallest inertia, T_i = 4/bandwidth.
+# joint and velocity_integral_time s (PI velocity loop, CSP and CSV); loop_rate Hz (the drive's
+# position/velocity loops, default 8000; lib drive_loop.h). Ideal profile: K_v*T/J about 0.2 at
+# 1 kHz for each joint's smallest inertia, T_i = 4/bandwidth. Realistic profile: derived by
+# loop shaping from the identified model (docs/controllers.md, "Drive loops") with
+#   scripts/identify.sh build && build/tools/irb140-drive-gains --model build/identify/identified.yaml
+# (phase margin 55 deg at each joint's smallest workspace inertia, position loop 4x below the
+# velocity loop at the largest).
 # ABB publishes none of these: the realistic values are chosen for an IRB 140-class arm and
 # argued in docs/plant.md (PUMA 560 consensus parameters, servo-motor catalogue ranges).
 format: irb140-drives/1
@@ -38,24 +43,24 @@ profiles:
       - {gear_ratio: 118, torque_constant: 0.43, rotor_inertia: 1.2e-4, viscous: 6.0, coulomb: 9.0,
          coulomb_velocity: 0.005, current_limit: 5.5, current_time_constant: 2.0e-4,
          encoder_counts: 131072, current_lsb: 0.005, current_noise: 0.010,
-         rated_torque: 1, position_gain: 144.5, velocity_gain: 5616, velocity_integral_time: 0.006922}
+         rated_torque: 1, position_gain: 146.2, velocity_gain: 5617, velocity_integral_time: 0.006841}
       - {gear_ratio: 118, torque_constant: 0.43, rotor_inertia: 1.2e-4, viscous: 6.0, coulomb: 10.0,
          coulomb_velocity: 0.005, current_limit: 5.5, current_time_constant: 2.0e-4,
          encoder_counts: 131072, current_lsb: 0.005, current_noise: 0.010,
-         rated_torque: 1, position_gain: 300.3, velocity_gain: 8562, velocity_integral_time: 0.00333}
+         rated_torque: 1, position_gain: 297.2, velocity_gain: 8138, velocity_integral_time: 0.003365}
       - {gear_ratio: 110, torque_constant: 0.32, rotor_inertia: 6.0e-5, viscous: 3.5, coulomb: 6.0,
          coulomb_velocity: 0.005, current_limit: 7.0, current_time_constant: 2.0e-4,
          encoder_counts: 131072, current_lsb: 0.005, current_noise: 0.010,
-         rated_torque: 1, position_gain: 355, velocity_gain: 1941, velocity_integral_time: 0.002817}
+         rated_torque: 1, position_gain: 354.9, velocity_gain: 1924, velocity_integral_time: 0.002818}
       - {gear_ratio: 80, torque_constant: 0.12, rotor_inertia: 1.2e-5, viscous: 0.40, coulomb: 0.50,
          coulomb_velocity: 0.005, current_limit: 1.5, current_time_constant: 1.5e-4,
          encoder_counts: 131072, current_lsb: 0.001, current_noise: 0.003,
-         rated_torque: 0.1, position_gain: 437, velocity_gain: 147.6, velocity_integral_time: 0.002288}
+         rated_torque: 0.1, position_gain: 434.2, velocity_gain: 145.6, velocity_integral_time: 0.002303}
       - {gear_ratio: 81, torque_constant: 0.12, rotor_inertia: 1.2e-5, viscous: 0.40, coulomb: 0.50,
          coulomb_velocity: 0.005, current_limit: 1.5, current_time_constant: 1.5e-4,
          encoder_counts: 131072, current_lsb: 0.001, current_noise: 0.003,
-         rated_torque: 0.1, position_gain: 437.3, velocity_gain: 138.4, velocity_integral_time: 0.002287}
+         rated_torque: 0.1, position_gain: 436.7, velocity_gain: 144.3, velocity_integral_time: 0.00229}
       - {gear_ratio: 50, torque_constant: 0.12, rotor_inertia: 8.0e-6, viscous: 0.15, coulomb: 0.25,
          coulomb_velocity: 0.005, current_limit: 1.0, current_time_constant: 1.5e-4,
          encoder_counts: 131072, current_lsb: 0.001, current_noise: 0.003,
-         rated_torque: 0.1, position_gain: 437.3, velocity_gain: 35, velocity_integral_time: 0.002287}
+         rated_torque: 0.1, position_gain: 437.3, velocity_gain: 35.69, velocity_integral_time: 0.002287}

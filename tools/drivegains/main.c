@@ -55,8 +55,8 @@ static int parse(int argc, char **argv, options *o)
     return 0;
 }
 
-/* The joint as its drive sees it: the model's armature when it has one (an identified
-   model), else the drive file's N²·J_r; viscous likewise. */
+/* The joint as its drive sees it: inertia J (see main), the model's viscous friction when it
+   has one (an identified model), else the drive file's. */
 static loop_plant plant_of(const irb140_model *m, const irb140_drive_profile *p, int i, double J)
 {
     const irb140_drive_params *d = &p->joint[i];
@@ -90,8 +90,13 @@ int main(int argc, char **argv)
     irb140_drive_profile p;
     if (cli_load_model("irb140-drive-gains", o.model, &m) || cli_load_drive_profile("irb140-drive-gains", o.drives, o.profile, &p))
         return 1;
+    /* a model with drive terms (identified, or irb140-ident prior) has the armature in M already,
+       where identification may have lumped it into a link's inertia (joint 1: Izz_1 + A_1);
+       the nominal model has none: the drive file's N²·J_r is added */
     irb140_drive_profile inertia = p;
-    for (int i = 0; i < m.dof; ++i) if (m.link[i].armature > 0) inertia.joint[i].rotor_inertia = 0; /* in M already */
+    int has_drive_terms = 0;
+    for (int i = 0; i < m.dof; ++i) has_drive_terms |= m.link[i].armature > 0;
+    for (int i = 0; has_drive_terms && i < m.dof; ++i) inertia.joint[i].rotor_inertia = 0;
     double jmin[IRB140_MAX_DOF], jmax[IRB140_MAX_DOF];
     if (loop_inertia_range(&m, &inertia, o.grid, jmin, jmax)) { fprintf(stderr, "irb140-drive-gains: CRBA failed\n"); return 1; }
     printf("# irb140-drive-gains --model %s --drives %s --profile %s --grid %d --pm %g --ratio %g\n", o.model, o.drives,

@@ -3,7 +3,8 @@
  * profile): runs `irb140-plant --bench` of this build tree (plant_ode/irb140-plant next to
  * bench/), which simulates without a bus and prints it. Rows: the default integrator of each
  * profile (Richardson-extrapolated ODE steps, docs/plant.md), and plain ODE Euler steps at
- * 10 kHz for comparison.
+ * 10 kHz for comparison; then the CiA 402 drives in CSP with their 8 kHz loops (realistic profile):
+ * sub-stepped on the motor side in 0.5 ms Richardson steps, and one ODE step per drive period.
  */
 #define _GNU_SOURCE
 #include <libgen.h>
@@ -36,6 +37,21 @@ int main(void)
             else
                 execl(plant, plant, "--bench", "20", "--profile", runs[i].profile, "--rate", "1000", "--q0",
                       "0,-10,20,0,30,0", (char *)NULL);
+            perror("bench-plant: execl");
+            _exit(127);
+        }
+        int status;
+        if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status)) return 1;
+    }
+    /* the CiA 402 drives' own loops at 8 kHz (CSP, plant_bench402_run): sub-stepped on the
+       motor side inside the default 0.5 ms Richardson steps, and one ODE step per drive period */
+    static const char *const steps402[][2] = {{"richardson", "5e-4"}, {"richardson", "1.25e-4"}, {"euler", "1.25e-4"}};
+    for (size_t i = 0; i < sizeof steps402 / sizeof steps402[0]; ++i) {
+        pid_t pid = fork();
+        if (pid < 0) { perror("bench-plant: fork"); return 1; }
+        if (pid == 0) {
+            execl(plant, plant, "--bench", "20", "--bus-file", IRB140_MODELS_DIR "/irb140-bus.yaml", "--profile", "realistic", "--integrator",
+                  steps402[i][0], "--inner-step", steps402[i][1], "--q0", "0,-10,20,0,30,0", (char *)NULL);
             perror("bench-plant: execl");
             _exit(127);
         }

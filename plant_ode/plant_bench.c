@@ -54,6 +54,7 @@ int plant_bench402_run(plant_loop *p)
             plant_axis_command(&ax[i], s->q[i], s->qd[i]);
         }
         plant_sim_period(s);
+        if (p->truth) plant_truth_row(p->truth, s); /* --truth: to compare configurations */
         for (int i = 0; i < n; ++i) {
             plant_axis_feedback(&ax[i], s->q[i], s->qd[i]);
             if (k > periods / 10) worst = fmax(worst, fabs(s->q[i] - sine_target(q0, i, (k + 1) * T)));
@@ -64,7 +65,8 @@ int plant_bench402_run(plant_loop *p)
     printf("irb140-plant bench (CiA 402, CSP): profile %s, %.0f Hz SYNC, drive loops %.0f Hz, %d ODE steps of %.4g ms (%s), "
            "%s: %.3f s simulated in %.3f s wall, real-time factor %.1f, max |q - target| %.3g rad\n",
            p->opt.profile, p->opt.rate, rate, s->substeps, s->inner_dt * 1e3,
-           s->inner_dt >= s->drives.loop_dt[0] * (1 - 1e-9) ? "loops sub-stepped on the motor side" : "loops on the ODE steps",
+           fabs(s->inner_dt - s->drives.loop_dt[0]) < 1e-12 ? "one ODE step per drive period"
+           : s->inner_dt > s->drives.loop_dt[0] ? "loops sub-stepped on the motor side" : "several ODE steps per drive period",
            plant_integrator_name(s->integrator), s->t, wall, s->t / wall, worst);
     return 0;
 }

@@ -153,8 +153,12 @@ void plant_drives_torques(plant_drives *d, const double *q, const double *qd, do
             tau[i] = sub_step_motor(d, i, q[i], qd[i], dt, J[i]);
             continue;
         }
-        if (loop && d->loop_clock[i] < 1e-12) loop_tick(d, i, q[i], qd[i], d->loop_dt[i]);
-        if (loop && (d->loop_clock[i] += dt) >= d->loop_dt[i] * (1 - 1e-9)) d->loop_clock[i] = 0.0;
+        /* a drive period starts within this step: tick at its start (exact when h divides T_d) */
+        if (loop && d->loop_clock[i] < dt * (1 - 1e-9)) {
+            loop_tick(d, i, q[i], qd[i], d->loop_dt[i]);
+            d->loop_clock[i] += d->loop_dt[i];
+        }
+        if (loop) d->loop_clock[i] -= dt;
         tau[i] = motor_minus_friction(d, i, qd[i], dt);
     }
     memcpy(d->tau_applied, tau, sizeof(double) * (size_t)d->dof);

@@ -25,13 +25,13 @@ typedef struct plant_drives {
     irb140_data data;
     /* The CiA 402 drives' own loops (drive_loop.h) at T_d = 1/loop_rate, inside the ODE steps:
        when an ODE step h < T_d, the loop runs on the step that starts a drive period; when
-       h >= T_d, it is sub-stepped n = h/T_d times on the motor side (sub_step_motor()). */
+       h >= T_d (T_d = h: one ODE step per drive period), it is sub-stepped n = h/T_d times on the motor side (sub_step_motor()). */
     int loop_on[IRB140_MAX_DOF];        /* the current command comes from the loop (CSP/CSV) */
     irb140_drive_loop_gains gains[IRB140_MAX_DOF];
     irb140_drive_setpoint setpoint[IRB140_MAX_DOF];
     irb140_drive_loop loop[IRB140_MAX_DOF];
     double loop_dt[IRB140_MAX_DOF];     /* s, T_d                                        */
-    double loop_clock[IRB140_MAX_DOF];  /* s into the present drive period               */
+    double loop_clock[IRB140_MAX_DOF];  /* s to the next drive period (h < T_d)           */
     double tau_rest[IRB140_MAX_DOF];    /* N·m: the rest of the arm's torque on the joint,
                                            from the last ODE step (motor-side sub-steps)  */
     double qd_start[IRB140_MAX_DOF], h_last; /* the last ODE step's start velocity and length */

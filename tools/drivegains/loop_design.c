@@ -136,7 +136,7 @@ void loop_margins_of(const loop_plant *pl, const irb140_drive_loop_gains *g, int
             out->wc = prev_w + f * (w - prev_w);
             out->pm_deg = 180.0 + (prev_ph + f * (ph - prev_ph)) * 180 / PI;
         }
-        if (k > 0 && out->wc > 0 && prev_ph >= -PI && ph < -PI && isinf(out->gm)) {
+        if (k > 0 && prev_ph >= -PI && ph < -PI && isinf(out->gm)) { /* the first descent through −180° */
             const double f = (-PI - prev_ph) / (ph - prev_ph);
             out->w180 = prev_w + f * (w - prev_w);
             out->gm = 1.0 / exp(log(prev_mag) + f * (log(mag) - log(prev_mag)));

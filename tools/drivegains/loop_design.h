@@ -13,7 +13,7 @@
  *   C(z)  = K_v·(1 + (T_d/T_i)/(z − 1))             the PI as drive_loop.c computes it
  *   L_v   = C·H_q̇                                    velocity loop, opened at q̇
  *   L_p   = K_p·C·H_q / (1 + C·H_q̇)                  position loop, opened at q
- * Gain margin: 1/|L| where the phase crosses −180° above the gain crossover; phase margin:
+ * Gain margin: 1/|L| where the phase first falls through −180° (< 1: unstable); phase margin:
  * 180° + ∠L at |L| = 1.
  *
  * Loop shaping (continuous approximation, the hold as a delay T_d/2):

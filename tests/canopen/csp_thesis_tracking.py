@@ -1,16 +1,18 @@
 #!/usr/bin/env python3
-"""The thesis program in CSP on irb140-plant's CiA 402 drives, python-canopen as the master
-(no executive): how closely the drives' own 8 kHz loops track the 1 kHz targets.
+"""The thesis program in CSP (or CSV) on irb140-plant's CiA 402 drives, python-canopen as the
+master (no executive): how closely the drives' own 8 kHz loops track the 1 kHz targets.
 
 The plant runs in lockstep (realistic profile by default) with --bus-file; the master
 configures the drives as plant_canopen_interop.py does (RPDO1 = 0x6040, 0x607A, 0x60B2), holds
 the start pose, then each cycle k sends 0x607A = q_ref((k+1)·T) (the position for the next
 SYNC, increments: round(q·N·counts/2π)) and, with --torque-ff, 0x60B2 = the identified
 model's inverse dynamics (RNEA with armature and friction) at (k+½)·T in per mille of
-0x6076·N, then SYNC. From the plant's ground truth: the max and RMS joint error and the TCP
+0x6076·N, then SYNC. --mode csv: RPDO1 = 0x6040, 0x60FF, 0x60B2 and 0x60FF = the period's mean
+velocity (q_ref((k+1)·T) − q_ref(k·T))/T in increments/s (no position loop in the drive: what
+the velocity loop's integral holds). From the plant's ground truth: the max and RMS joint error and the TCP
 (flange) position error by the library's FK against the trajectory's.
 
-    build/venv/bin/python tests/canopen/csp_thesis_tracking.py --build build [--torque-ff MODEL]
+    build/venv/bin/python tests/canopen/csp_thesis_tracking.py --build build [--torque-ff MODEL] [--mode csv]
 """
 import argparse
 import math
@@ -33,7 +35,7 @@ def start_plant(a, q0_deg, truth):
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     args = [os.path.join(a.build, "plant_ode", "irb140-plant"), "--bus-file", os.path.join(root, "models/irb140-bus.yaml"),
             "--bus", f"udp://{interop.GROUP}:{a.port},udp://{interop.GROUP}:{a.port + 1}", "--lockstep",
-            "--q0", ",".join(f"{x:.12f}" for x in q0_deg), "--truth", truth, "--profile", a.profile]
+            "--q0", ",".join(f"{x:.12f}" for x in q0_deg), "--truth", truth, "--profile", a.profile] + a.plant_arg
     p = subprocess.Popen(args, stderr=subprocess.PIPE, text=True)
     lines = []
     while len([ln for ln in lines if "CANopen bus" in ln]) < 2:
@@ -45,11 +47,41 @@ def start_plant(a, q0_deg, truth):
     return p
 
 
+def csv_mapping():
+    """interop's configuration with RPDO1 = 0x6040, 0x60FF, 0x60B2 (its CSP mapping's checks off)."""
+    def remap(node):
+        node.pdo.read()
+        r = node.rpdo[1]
+        r.clear()
+        for index in (0x6040, 0x60FF, 0x60B2):
+            r.add_variable(index)
+        r.trans_type = 255
+        r.enabled = True
+        r.save()
+    interop.remap = remap
+    interop.check = lambda *args, **kw: None
+
+
+def hold(nodes, lock, cycles):
+    """OPERATION ENABLED at zero velocity for `cycles` SYNCs (interop.enable_and_hold for CSV)."""
+    for _ in range(3):
+        lock.cycle()
+    lock.start()
+    for node in nodes:
+        node.state = "OPERATION ENABLED"
+    while lock.cycles < cycles:
+        threading.Event().wait(0.05)
+    lock.halt()
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--build", default="build")
     ap.add_argument("--port", type=int, default=47330)
     ap.add_argument("--profile", default="realistic")
+    ap.add_argument("--mode", choices=("csp", "csv"), default="csp")
+    ap.add_argument("--plant-arg", action="append", default=[], help="an extra irb140-plant argument (repeat)")
+    ap.add_argument("--dump", metavar="FILE", help="write t, joint errors [rad] and TCP error [um] per period")
     ap.add_argument("--torque-ff", metavar="MODEL", help="model file for the torque feed-forward (0x60B2)")
     a = ap.parse_args()
     sys.path.insert(0, os.path.join(a.build, "python"))
@@ -85,9 +117,17 @@ def main():
         nodes = [BaseNode402(i, eds) for i in range(1, 7)]
         for node in nodes:
             nets[bus_of[node.id]].add_node(node)
+        if a.mode == "csv":
+            csv_mapping()
         hb = interop.configure(nodes, nets, bus, bus_of, interop.canopen.import_od(eds, 1)[0x1008].default)
         lock = interop.Lockstep(nets)
-        interop.enable_and_hold(nodes, lock, 300)
+        if a.mode == "csv":
+            for node in nodes:
+                node.sdo[0x6060].raw = 9
+                node.rpdo[1]["Target velocity"].raw = 0
+            hold(nodes, lock, 300)
+        else:
+            interop.enable_and_hold(nodes, lock, 300)
         t_start = lock.cycles * T
         for k in range(n):
             tau = None
@@ -96,7 +136,10 @@ def main():
                 s = traj.sample(tm)
                 tau = irb140.rnea(ff, ffd, s["q"], s["qd"], s["qdd"])
             for j, node in enumerate(nodes):
-                node.rpdo[1]["Target position"].raw = int(round(ref["q"][k + 1][j] * inc[j]))
+                if a.mode == "csv":
+                    node.rpdo[1]["Target velocity"].raw = int(round((ref["q"][k + 1][j] - ref["q"][k][j]) / T * inc[j]))
+                else:
+                    node.rpdo[1]["Target position"].raw = int(round(ref["q"][k + 1][j] * inc[j]))
                 node.rpdo[1]["Torque offset"].raw = 0 if tau is None else int(max(-32767, min(32767, round(tau[j] / unit[j]))))
                 node.rpdo[1].transmit()
             lock.cycle()
@@ -119,9 +162,13 @@ def main():
     p_ref = ref["pose"][k][:, :3]
     tcp = np.linalg.norm(p_true - p_ref, axis=1) * 1e6
     cur = np.abs(rows[:, 25:31]).max(0)
-    print(f"CSP thesis program, profile {a.profile}, torque feed-forward: {a.torque_ff or 'none'}; {len(k)} periods")
+    if a.dump:
+        np.savetxt(a.dump, np.column_stack([k * T, e, tcp]), fmt="%.9g")
+    print(f"{a.mode.upper()} thesis program, profile {a.profile}, torque feed-forward: {a.torque_ff or 'none'}; {len(k)} periods")
     print("max |q - q_ref| [urad] per joint: " + " ".join(f"{1e6 * x:.1f}" for x in np.abs(e).max(0)))
     print(f"TCP error: max {tcp.max():.1f} um, RMS {math.sqrt((tcp ** 2).mean()):.1f} um")
+    print("max |e - e(start)| [urad] per joint (CSV: the offset the hold left removed): "
+          + " ".join(f"{1e6 * x:.1f}" for x in np.abs(e - e[0]).max(0)))
     print("peak |current| [A] per joint: " + " ".join(f"{x:.2f}" for x in cur))
     return 0
 

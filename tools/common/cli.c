@@ -35,6 +35,23 @@ int cli_load_drive_profile(const char *program, const char *path, const char *na
     return rc;
 }
 
+int cli_add_payload(const char *program, const char *path, irb140_model *model)
+{
+    irb140_error err;
+    irb140_inertial p;
+    int rc = irb140_payload_load(path, &p, &err);
+    if (rc == 0) {
+        model->payload = p;
+        rc = irb140_model_finalize(model, &err);
+    }
+    if (rc) {
+        char msg[800];
+        irb140_error_format(&err, msg, sizeof msg);
+        fprintf(stderr, "%s: cannot add payload '%s': %s\n", program, path, msg);
+    }
+    return rc;
+}
+
 static int64_t clock_us(clockid_t id)
 {
     struct timespec ts;

@@ -21,6 +21,12 @@ int cli_load_model(const char *program, const char *path, irb140_model *model);
 int cli_load_drive_profile(const char *program, const char *path, const char *name,
                            irb140_drive_profile *profile);
 
+/*
+ * Put the payload file at path (docs/model-file.md) on the model's flange, replacing its
+ * payload, and finalize the model. Prints like cli_load_model on failure.
+ */
+int cli_add_payload(const char *program, const char *path, irb140_model *model);
+
 /* CLOCK_MONOTONIC in seconds, and in microseconds. */
 double cli_monotonic_s(void);
 int64_t cli_monotonic_us(void);

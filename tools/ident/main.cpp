@@ -11,6 +11,7 @@
 #include "excite.hpp"
 #include "filter.hpp"
 #include "ident.hpp"
+#include "payload.hpp"
 extern "C" {
 #include "irb140/trajectory/program.h"
 }
@@ -25,6 +26,8 @@ static const char usage_text[] =
     "  validate LOG      torque prediction of --model (and --nominal) on another log\n"
     "  excite            write an optimised Fourier excitation program (--out FILE)\n"
     "  synth             simulate a program offline (CTC on a plant with drive terms) into an LCM log\n"
+    "  payload LOG       identify a payload on the flange (mass, COM, inertia) with the arm's --model fixed\n"
+    "                    from a short excitation log; writes a payload file (--out FILE)\n"
     "  prior             write the nominal model with the drive file's datasheet terms (armature N^2*J_r)\n"
     "                    as a controller model for the excitation run (--out FILE)\n"
     "\n"
@@ -60,12 +63,18 @@ static const char usage_text[] =
     "  -P, --program FILE      trajectory program; -o, --out LOG; --seed N\n"
     "  -c, --controller LAW    pdg (default), ctc (with --omega W, default 100) or pid\n"
     "      --plant-model FILE  rigid bodies of the plant (default: the built-in IRB 140)\n"
+    "      --plant-payload FILE  a payload file on the plant's flange (the controller is not told)\n"
     "      faults for the bad-input tests: --stop-at S (end the log), --gap-at S (drop 5 cycles),\n"
     "      --nan-at S (a NaN torque), --synth-channel NAME (write another channel)\n"
+    "payload:\n"
+    "  -m, --model FILE        the arm's model with its drive terms (identified or known; required)\n"
+    "  -o, --out FILE          payload file (irb140-payload/1)\n"
+    "      --truth-payload FILE  score against the true payload; --max-sigma K  fail unless the mass and\n"
+    "                          each COM coordinate are within K standard errors of it\n"
     "prior:\n"
     "      --friction          also copy the drive file's viscous and Coulomb friction\n"
     "\n"
-    "Every option belongs to the commands listed above it (the common ones: identify and validate;\n"
+    "Every option belongs to the commands listed above it (the common ones: identify, validate, payload;\n"
     "-m, -d, -p: every command; -o: all but validate); any other is refused.\n"
     "\n"
     "Examples:\n"
@@ -76,10 +85,11 @@ static const char usage_text[] =
 
 struct Args {
     std::string cmd, log, model, drives, profile = "ideal", out, report, csv, truth_model, truth_drives,
-        truth_profile = "ideal", nominal, noise_drives, noise_profile = "ideal", program, plant_model, name;
+        truth_profile = "ideal", nominal, noise_drives, noise_profile = "ideal", program, plant_model, name,
+        plant_payload, truth_payload;
     Options o;
     ExciteOptions e;
-    double max_base_error = -1, max_noise_ratio = -1, max_mean_error = -1, omega = 100;
+    double max_base_error = -1, max_noise_ratio = -1, max_mean_error = -1, omega = 100, max_sigma = -1;
     std::vector<std::string> given; // the options on the command line, by their long name
     std::string controller = "pdg";
     double stop_at = -1, gap_at = -1, nan_at = -1;
@@ -114,7 +124,8 @@ static bool num(const char *opt, const char *s, double lo, double hi, double &v)
 // would be ignored without a word (a gate that is not applied, a file that is not read):
 // check_applicable refuses it instead, and refuses the options that only mean something
 // together with another one.
-enum { C_IDENTIFY = 1, C_VALIDATE = 2, C_EXCITE = 4, C_SYNTH = 8, C_PRIOR = 16, C_ALL = 31 };
+enum { C_IDENTIFY = 1, C_VALIDATE = 2, C_EXCITE = 4, C_SYNTH = 8, C_PRIOR = 16, C_PAYLOAD = 32, C_ALL = 63 };
+enum { C_LOG = C_IDENTIFY | C_VALIDATE | C_PAYLOAD }; // the commands that read a log
 
 struct OptionUse {
     const char *name;
@@ -127,21 +138,24 @@ static const OptionUse option_use[] = {
     {"--model", C_ALL, ""},
     {"--drives", C_ALL, ""},
     {"--profile", C_ALL, ""},
-    {"--out", C_IDENTIFY | C_EXCITE | C_SYNTH | C_PRIOR, "the file the command writes; validate writes none"},
+    {"--out", C_IDENTIFY | C_EXCITE | C_SYNTH | C_PRIOR | C_PAYLOAD, "the file the command writes; validate writes none"},
     {"--program", C_SYNTH, "the program that synth simulates"},
     {"--report", C_IDENTIFY, "identify's text report"},
     {"--csv", C_IDENTIFY, "identify's parameters as CSV"},
-    {"--channel", C_IDENTIFY | C_VALIDATE, "the joint-state channel of the log that is read"},
-    {"--fc", C_IDENTIFY | C_VALIDATE, "the filter of the log's data"},
-    {"--decimate", C_IDENTIFY | C_VALIDATE, "the decimation of the log's data"},
-    {"--vmin", C_IDENTIFY | C_VALIDATE, "which equations of the log are kept"},
-    {"--shift", C_IDENTIFY | C_VALIDATE, "the torque sample of the log's equations"},
-    {"--use-current", C_IDENTIFY | C_VALIDATE, "the torque of the log's equations"},
-    {"--rate", C_IDENTIFY | C_VALIDATE, "the time base of the log"},
+    {"--channel", C_LOG, "the joint-state channel of the log that is read"},
+    {"--fc", C_LOG, "the filter of the log's data"},
+    {"--decimate", C_LOG, "the decimation of the log's data"},
+    {"--vmin", C_LOG, "which equations of the log are kept"},
+    {"--shift", C_LOG, "the torque sample of the log's equations"},
+    {"--use-current", C_LOG, "the torque of the log's equations"},
+    {"--rate", C_LOG, "the time base of the log"},
     {"--friction", C_PRIOR, "what prior copies from the drive file"},
     {"--no-refine", C_IDENTIFY, "identify's Ceres refinement"},
     {"--ceres-iterations", C_IDENTIFY, "identify's Ceres refinement"},
-    {"--max-cond", C_IDENTIFY, "identify's excitation check"},
+    {"--max-cond", C_IDENTIFY | C_PAYLOAD, "the excitation check"},
+    {"--truth-payload", C_PAYLOAD, "payload's score against the true payload"},
+    {"--max-sigma", C_PAYLOAD, "payload's gate against the true payload"},
+    {"--plant-payload", C_SYNTH, "synth's plant"},
     {"--truth-model", C_IDENTIFY, "identify's score against the truth"},
     {"--truth-drives", C_IDENTIFY, "identify's score against the truth"},
     {"--truth-profile", C_IDENTIFY, "identify's score against the truth"},
@@ -195,21 +209,21 @@ static int refuse(const std::string &msg)
 
 static int check_applicable(const Args &a)
 {
-    static const char *const names[] = {"identify", "validate", "excite", "synth", "prior"};
+    static const char *const names[] = {"identify", "validate", "excite", "synth", "prior", "payload"};
     unsigned cmd = 0;
-    for (int i = 0; i < 5; ++i)
+    for (int i = 0; i < 6; ++i)
         if (a.cmd == names[i]) cmd = 1u << i;
     for (const std::string &g : a.given) {
         for (const OptionUse &u : option_use) {
             if (g != u.name || (u.commands & cmd)) continue;
             std::string users;
-            for (int i = 0; i < 5; ++i)
+            for (int i = 0; i < 6; ++i)
                 if (u.commands & (1u << i)) users += std::string(users.empty() ? "" : ", ") + names[i];
             return refuse(g + " does not apply to the " + a.cmd + " command: it sets " + u.what + " (" + users +
                           " only); it would be ignored");
         }
     }
-    if (a.cmd != "identify" && a.cmd != "validate" && !a.log.empty())
+    if (a.cmd != "identify" && a.cmd != "validate" && a.cmd != "payload" && !a.log.empty())
         return refuse("the " + a.cmd + " command takes no log file ('" + a.log + "')");
     const struct {
         const char *opt, *needs, *why;
@@ -219,6 +233,7 @@ static int check_applicable(const Args &a)
         {"--truth-profile", "--truth-model", "the truth's drive terms are added to the truth model only"},
         {"--max-noise-ratio", "--noise-drives", "the noise floor is computed from the noise drive file only"},
         {"--noise-profile", "--noise-drives", "it names a profile of the noise drive file"},
+        {"--max-sigma", "--truth-payload", "the estimate is scored against the true payload only"},
     };
     for (const auto &n : needs)
         if (given(a, n.opt) && !given(a, n.needs))
@@ -272,7 +287,7 @@ static OptionParse parse_text_option(const std::string &name, ArgCursor &c, Args
         {"--program", &a.program}, {"--report", &a.report}, {"--csv", &a.csv}, {"--channel", &a.o.channel},
         {"--truth-model", &a.truth_model}, {"--truth-drives", &a.truth_drives}, {"--truth-profile", &a.truth_profile},
         {"--nominal", &a.nominal}, {"--noise-drives", &a.noise_drives}, {"--noise-profile", &a.noise_profile},
-        {"--plant-model", &a.plant_model}, {"--synth-channel", &a.synth_channel}, {"--name", &a.name},
+        {"--plant-model", &a.plant_model}, {"--plant-payload", &a.plant_payload}, {"--truth-payload", &a.truth_payload}, {"--synth-channel", &a.synth_channel}, {"--name", &a.name},
     };
     for (const auto &t : texts)
         if (name == t.name) {
@@ -301,6 +316,7 @@ static OptionParse parse_number_option(const std::string &name, ArgCursor &c, Ar
         {"--max-base-error", 0, 1e6, &a.max_base_error, nullptr},
         {"--max-noise-ratio", 0, 1e6, &a.max_noise_ratio, nullptr},
         {"--max-mean-error", 0, 1e6, &a.max_mean_error, nullptr},
+        {"--max-sigma", 0, 1e6, &a.max_sigma, nullptr},
         {"--harmonics", 2, 6, nullptr, &a.e.harmonics},
         {"--frequency", 1e-3, 100, &a.e.frequency, nullptr},
         {"--periods", 1, 1000, nullptr, &a.e.periods},
@@ -377,7 +393,8 @@ static int parse(int argc, char **argv, Args &a)
         fputs(usage_text, stdout);
         exit(0);
     }
-    if (a.cmd != "identify" && a.cmd != "validate" && a.cmd != "excite" && a.cmd != "synth" && a.cmd != "prior") {
+    if (a.cmd != "identify" && a.cmd != "validate" && a.cmd != "excite" && a.cmd != "synth" && a.cmd != "prior" &&
+        a.cmd != "payload") {
         fprintf(stderr, "irb140-ident: unknown command '%s'\n%s", a.cmd.c_str(), usage_text);
         return 2;
     }
@@ -411,6 +428,18 @@ static bool load_model(const std::string &path, irb140_model &m, std::string &er
         char msg[800];
         irb140_error_format(&e, msg, sizeof msg);
         err = std::string("model: ") + msg;
+        return false;
+    }
+    return true;
+}
+
+static bool load_payload(const std::string &path, irb140_inertial &p, std::string &err)
+{
+    irb140_error e;
+    if (irb140_payload_load(path.c_str(), &p, &e)) {
+        char msg[800];
+        irb140_error_format(&e, msg, sizeof msg);
+        err = std::string("payload: ") + msg;
         return false;
     }
     return true;
@@ -881,6 +910,7 @@ static int cmd_synth(Args &a)
     if (!load_model(a.model, ctrl, err) || !load_model(a.plant_model, plant, err) ||
         !load_drives(a.drives, a.profile, prof, err))
         return die(err);
+    if (!a.plant_payload.empty() && !load_payload(a.plant_payload, plant.payload, err)) return die(err);
     irb140_drive_apply_to_model(&prof, &plant);
     if (irb140_model_finalize(&plant, nullptr)) return die("plant model with drive terms is not valid");
     static irb140_program prog;
@@ -961,6 +991,92 @@ static int cmd_prior(Args &a)
     return 0;
 }
 
+// ---- payload ---------------------------------------------------------------------------
+
+static void print_payload_fit(const Args &a, const Series &s, const PayloadFit &f)
+{
+    const irb140_inertial &p = f.payload;
+    printf("irb140-ident payload: %s: %zu samples (%.1f s); %d equations kept (joints: %d %d %d %d %d %d); "
+           "condition number (columns scaled) %.4g\n",
+           a.log.c_str(), s.t.size(), (s.t.size() - 1) * s.period, f.rows[0] + f.rows[1] + f.rows[2] + f.rows[3] + f.rows[4] + f.rows[5],
+           f.rows[0], f.rows[1], f.rows[2], f.rows[3], f.rows[4], f.rows[5], f.cond_scaled);
+    printf("WLS: per-joint residual sigma [N*m]: %.4g %.4g %.4g %.4g %.4g %.4g; estimate %s; consistent estimate: %s\n",
+           f.sigma[0], f.sigma[1], f.sigma[2], f.sigma[3], f.sigma[4], f.sigma[5],
+           f.wls_consistent ? "physically consistent" : "NOT physically consistent", f.ceres_summary.c_str());
+    printf("mass %.5f kg (std %.5f kg, %.3f %%)\n", p.mass, f.mass_std, 100 * f.mass_std / p.mass);
+    printf("COM in the flange frame [mm]: %.3f %.3f %.3f (std %.3f %.3f %.3f)\n", 1e3 * p.com[0], 1e3 * p.com[1],
+           1e3 * p.com[2], 1e3 * f.com_std[0], 1e3 * f.com_std[1], 1e3 * f.com_std[2]);
+    printf("inertia about the COM [kg*m^2]: xx %.4g yy %.4g zz %.4g yz %.4g xz %.4g xy %.4g\n", p.inertia[0],
+           p.inertia[1], p.inertia[2], p.inertia[3], p.inertia[4], p.inertia[5]);
+    printf("phi (about the flange origin) and std:");
+    for (int k = 0; k < 10; ++k) printf(" %.4g(%.2g)", f.phi(k), f.phi_std(k));
+    printf("\n");
+}
+
+// The errors against the true payload in units of the standard errors; false when one is
+// beyond --max-sigma.
+static bool score_payload(const Args &a, const PayloadFit &f, const irb140_inertial &t)
+{
+    const irb140_inertial &p = f.payload;
+    const double em = p.mass - t.mass;
+    double worst = std::fabs(em) / f.mass_std;
+    printf("truth %s: mass %.5f kg: error %+.5f kg (%+.3f %%, %.2f sigma)\n", a.truth_payload.c_str(), t.mass, em,
+           100 * em / t.mass, std::fabs(em) / f.mass_std);
+    printf("COM error [mm]:");
+    for (int k = 0; k < 3; ++k) {
+        const double e = p.com[k] - t.com[k];
+        printf(" %+.3f (%.2f sigma)", 1e3 * e, std::fabs(e) / f.com_std[k]);
+        worst = std::max(worst, std::fabs(e) / f.com_std[k]);
+    }
+    double norm = 0;
+    for (int k = 0; k < 3; ++k) norm += (p.com[k] - t.com[k]) * (p.com[k] - t.com[k]);
+    printf("; |error| %.3f mm\n", 1e3 * std::sqrt(norm));
+    if (a.max_sigma >= 0) {
+        const double K = a.max_sigma;
+        printf("gate: every error within %g sigma: mass +-%.3f %%, COM +-%.3f %.3f %.3f mm: %s\n", K,
+               100 * K * f.mass_std / p.mass, 1e3 * K * f.com_std[0], 1e3 * K * f.com_std[1], 1e3 * K * f.com_std[2],
+               worst <= K ? "pass" : "FAIL");
+    }
+    return a.max_sigma < 0 || worst <= a.max_sigma;
+}
+
+static int cmd_payload(Args &a)
+{
+    std::string err;
+    if (a.log.empty()) return die("payload: no log file given");
+    if (a.model.empty()) return die("payload: --model FILE (the arm's model with its drive terms) is required");
+    irb140_model arm;
+    irb140_drive_profile gains;
+    irb140_inertial truth{};
+    if (!load_model(a.model, arm, err) || !load_drives(a.drives, a.profile, gains, err)) return die(err);
+    if (!a.truth_payload.empty() && !load_payload(a.truth_payload, truth, err)) return die(err);
+    Series s;
+    if (!read_joint_states(a.log, a.o.channel, s, err, a.o.rate)) return die(err);
+    if (!check_series(s, 2.0, err)) return die(a.log + ": " + err);
+    Data d;
+    if (!preprocess(s, a.o, &gains, d, err)) return die(a.log + ": " + err);
+    PayloadFit f;
+    if (!identify_payload(arm, d, a.o, f, err)) return die(a.log + ": " + err + "; no payload written");
+    print_payload_fit(a, s, f);
+    if (!a.truth_payload.empty() && !score_payload(a, f, truth))
+        return die("the estimate is not within " + std::to_string(a.max_sigma) + " standard errors of the truth; no payload written");
+    if (a.out.empty()) return 0;
+    char comment[600];
+    snprintf(comment, sizeof comment,
+             "Identified by irb140-ident payload from %s with the arm model %s.\n"
+             "Standard errors: mass %.3g kg; COM %.3g %.3g %.3g m.",
+             a.log.c_str(), a.model.c_str(), f.mass_std, f.com_std[0], f.com_std[1], f.com_std[2]);
+    irb140_error e;
+    if (irb140_payload_save(&f.payload, comment, a.out.c_str(), &e)) {
+        char msg[800];
+        irb140_error_format(&e, msg, sizeof msg);
+        unlink(a.out.c_str());
+        return die(std::string("payload: ") + msg);
+    }
+    printf("payload written to %s\n", a.out.c_str());
+    return 0;
+}
+
 // ---- excite -----------------------------------------------------------------------------
 
 static int cmd_excite(Args &a)
@@ -1016,6 +1132,7 @@ int main(int argc, char **argv)
         if (a.cmd == "validate") return cmd_validate(a);
         if (a.cmd == "synth") return cmd_synth(a);
         if (a.cmd == "prior") return cmd_prior(a);
+        if (a.cmd == "payload") return cmd_payload(a);
         return cmd_excite(a);
     } catch (const std::exception &ex) {
         return die(ex.what());

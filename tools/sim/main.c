@@ -18,6 +18,11 @@ static void usage(FILE *f)
             "  -p, --program FILE      trajectory program (docs/trajectory-program.md)\n"
             "  -m, --model FILE        controller's model (default: the reference IRB 140)\n"
             "  -P, --plant-model FILE  plant model (default: the controller's model)\n"
+            "  -d, --drives FILE       drive file: the plant gets the profile's joint-side terms\n"
+            "                          (armature N^2*J_r, viscous, Coulomb; docs/plant.md)\n"
+            "      --profile NAME      profile of --drives (default realistic)\n"
+            "      --payload FILE      payload file added to the controller's model (docs/model-file.md)\n"
+            "      --plant-payload FILE  payload file on the plant's flange (the controller is not told)\n"
             "  -c, --controller NAME   ctc (default), pid (thesis gains) or pdg (PD + gravity)\n"
             "  -w, --omega W           CTC bandwidth in rad/s (default 100)\n"
             "  -r, --rate HZ           control rate (default 1000)\n"
@@ -55,13 +60,15 @@ static int parse_double(const char *s, double *out)
 }
 
 typedef struct sim_args {
-    const char *program, *model, *plant, *ctrl, *csv, *search, *grid;
+    const char *program, *model, *plant, *ctrl, *csv, *search, *grid, *drives, *profile, *payload,
+        *plant_payload;
     double omega, rate, perturb, settle, max_err; /* rad/s, Hz, rad, s, um (< 0: no check) */
     int substeps, no_waits, no_limits, quiet, jobs;
     unsigned seed;
 } sim_args;
 
-enum { O_NOWAITS = 256, O_PERTURB, O_SETTLE, O_NOLIMITS, O_MAXERR, O_SEARCH, O_GRID, O_SEED };
+enum { O_NOWAITS = 256, O_PERTURB, O_SETTLE, O_NOLIMITS, O_MAXERR, O_SEARCH, O_GRID, O_SEED, O_PROFILE,
+       O_PAYLOAD, O_PLANT_PAYLOAD };
 
 /* Store the value v of the numeric option c. */
 static void set_number(sim_args *a, int c, double v)
@@ -89,15 +96,21 @@ static int parse_args(int argc, char **argv, sim_args *a)
         {"max-error-um", required_argument, 0, O_MAXERR}, {"quiet", no_argument, 0, 'q'},
         {"search", required_argument, 0, O_SEARCH}, {"grid", required_argument, 0, O_GRID},
         {"jobs", required_argument, 0, 'j'},      {"seed", required_argument, 0, O_SEED},
+        {"drives", required_argument, 0, 'd'},    {"profile", required_argument, 0, O_PROFILE},
+        {"payload", required_argument, 0, O_PAYLOAD}, {"plant-payload", required_argument, 0, O_PLANT_PAYLOAD},
         {"help", no_argument, 0, 'h'},            {0, 0, 0, 0}};
     int c;
     double v;
-    while ((c = getopt_long(argc, argv, "p:m:P:c:w:r:s:o:qj:h", opts, 0)) != -1) {
+    while ((c = getopt_long(argc, argv, "p:m:P:c:w:r:s:o:qj:hd:", opts, 0)) != -1) {
         switch (c) {
         case 'p': a->program = optarg; break;
         case 'm': a->model = optarg; break;
         case 'P': a->plant = optarg; break;
         case 'c': a->ctrl = optarg; break;
+        case 'd': a->drives = optarg; break;
+        case O_PROFILE: a->profile = optarg; break;
+        case O_PAYLOAD: a->payload = optarg; break;
+        case O_PLANT_PAYLOAD: a->plant_payload = optarg; break;
         case 'o': a->csv = optarg; break;
         case 'q': a->quiet = 1; break;
         case O_NOWAITS: a->no_waits = 1; break;
@@ -114,6 +127,10 @@ static int parse_args(int argc, char **argv, sim_args *a)
             break;
         default: usage(stderr); return 2;
         }
+    }
+    if (a->profile && !a->drives) {
+        fprintf(stderr, "irb140-sim: --profile needs --drives FILE (it names a profile of that file)\n");
+        return 2;
     }
     if (optind < argc) {
         fprintf(stderr, "irb140-sim: unexpected argument '%s' (see --help)\n", argv[optind]);
@@ -161,6 +178,15 @@ static int setup(const sim_args *a, sim_setup *s)
     memset(s, 0, sizeof *s);
     if (cli_load_model("irb140-sim", a->model, &s->ctrl)) return 1;
     if (cli_load_model("irb140-sim", a->plant ? a->plant : a->model, &s->plant)) return 1;
+    if (a->payload && cli_add_payload("irb140-sim", a->payload, &s->ctrl)) return 1;
+    if (a->plant_payload && cli_add_payload("irb140-sim", a->plant_payload, &s->plant)) return 1;
+    if (a->drives) {
+        static irb140_drive_profile prof;
+        const char *name = a->profile ? a->profile : "realistic";
+        if (cli_load_drive_profile("irb140-sim", a->drives, name, &prof)) return 1;
+        irb140_drive_apply_to_model(&prof, &s->plant);
+        if (irb140_model_finalize(&s->plant, 0)) return 1;
+    }
     if (build_trajectory(a, s)) return 1;
     if (!strcmp(a->ctrl, "ctc")) irb140_controller_config_ctc(&s->cfg, &s->ctrl, a->omega);
     else if (!strcmp(a->ctrl, "pid")) irb140_controller_config_pid_thesis(&s->cfg, &s->ctrl);

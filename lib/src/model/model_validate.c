@@ -46,18 +46,24 @@ static int check_finite(const double *x, int n, irb140_error *err, const char *k
     return IRB140_OK;
 }
 
+/* Key of a body's field: "prefix.field", or "field" alone for an empty prefix (a payload file). */
+static void body_key(char *key, size_t size, const char *prefix, const char *field)
+{
+    snprintf(key, size, "%s%s%s", prefix, prefix[0] ? "." : "", field);
+}
+
 static int check_body(const irb140_inertial *b, irb140_error *err, const char *prefix)
 {
     char key[128];
-    snprintf(key, sizeof key, "%s.mass", prefix);
+    body_key(key, sizeof key, prefix, "mass");
     if (check_finite(&b->mass, 1, err, key)) return IRB140_E_MODEL;
     if (b->mass < 0.0) {
         irb140_internal_set_error(err, IRB140_E_MODEL, key, "mass %g kg is negative", b->mass);
         return IRB140_E_MODEL;
     }
-    snprintf(key, sizeof key, "%s.com", prefix);
+    body_key(key, sizeof key, prefix, "com");
     if (check_finite(b->com, 3, err, key)) return IRB140_E_MODEL;
-    snprintf(key, sizeof key, "%s.inertia", prefix);
+    body_key(key, sizeof key, prefix, "inertia");
     if (check_finite(b->inertia, 6, err, key)) return IRB140_E_MODEL;
 
     double ev[3];
@@ -104,6 +110,12 @@ static int non_negative(double v, irb140_error *err, const char *key, const char
         return IRB140_E_MODEL;
     }
     return IRB140_OK;
+}
+
+int irb140_payload_validate(const irb140_inertial *payload, irb140_error *err)
+{
+    if (!payload) return IRB140_E_INVAL;
+    return check_body(payload, err, "");
 }
 
 int irb140_model_validate(const irb140_model *m, irb140_error *err)

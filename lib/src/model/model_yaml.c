@@ -17,6 +17,7 @@
 #include "io/yaml_reader.h"
 
 #define FORMAT_ID "irb140-model/1"
+#define PAYLOAD_FORMAT_ID "irb140-payload/1"
 /* The same constant as model.c, so that a file in degrees gives the reference bit for bit. */
 #define DEG (IRB140_PI / 180.0)
 
@@ -221,8 +222,11 @@ static int load_one_document(yaml_parser_t *parser, const char *text, ctx *c,
     return rc;
 }
 
+/* What a document becomes (a model, a payload), copied to out only when valid. */
+typedef int (*document_reader)(ctx *c, yaml_node_t *root, void *out, irb140_error *err);
+
 /* The model of the document, finalized; copied to out only when valid. */
-static int model_of_document(ctx *c, yaml_node_t *root, irb140_model *out, irb140_error *err)
+static int model_of_document(ctx *c, yaml_node_t *root, void *out, irb140_error *err)
 {
     irb140_model m;
     memset(&m, 0, sizeof m); /* also the defaults: every optional key is 0 */
@@ -239,8 +243,34 @@ static int model_of_document(ctx *c, yaml_node_t *root, irb140_model *out, irb14
     return rc;
 }
 
-int irb140_model_load_string(const char *text, unsigned long length, const char *name,
-                             irb140_model *out, irb140_error *err)
+/* The payload of a payload file (docs/model-file.md), validated; copied to out only when valid. */
+static int payload_of_document(ctx *c, yaml_node_t *root, void *out, irb140_error *err)
+{
+    static const char *const names[4] = {"format", "mass", "com", "inertia"};
+    yaml_node_t *v[4];
+    char got[64];
+    irb140_inertial p;
+    memset(&p, 0, sizeof p);
+    if (irb140_yaml_fields(&c->r, root, "", names, 4, 0xfu, v)) return IRB140_E_PARSE;
+    if (v[0]->type != YAML_SCALAR_NODE ||
+        strcmp((const char *)v[0]->data.scalar.value, PAYLOAD_FORMAT_ID) != 0)
+        return irb140_yaml_fail(&c->r, IRB140_E_PARSE, v[0], "format",
+                                "unsupported format %s, expected '" PAYLOAD_FORMAT_ID "'",
+                                irb140_yaml_describe(v[0], got, sizeof got));
+    if (get_body(c, v + 1, "", &p)) return IRB140_E_PARSE;
+    const int rc = irb140_payload_validate(&p, err);
+    if (rc != IRB140_OK) {
+        irb140_yaml_locate(&c->r, err);
+        return rc;
+    }
+    memcpy(out, &p, sizeof p);
+    memset(err, 0, sizeof *err);
+    return IRB140_OK;
+}
+
+/* Parse `text` as one YAML document and let `read` turn it into *out. */
+static int load_text(const char *text, unsigned long length, const char *name,
+                     document_reader read, void *out, irb140_error *err)
 {
     irb140_error scratch;
     if (!err) err = &scratch;
@@ -248,7 +278,7 @@ int irb140_model_load_string(const char *text, unsigned long length, const char 
     snprintf(err->file, sizeof err->file, "%s", name ? name : "");
     if (!text || !out) {
         irb140_internal_set_error(err, IRB140_E_INVAL, "", "no %s given",
-                                  text ? "output model" : "text");
+                                  text ? "output" : "text");
         return IRB140_E_INVAL;
     }
 
@@ -274,7 +304,7 @@ int irb140_model_load_string(const char *text, unsigned long length, const char 
     yaml_node_t *root = 0;
     int rc = load_one_document(&parser, text, c, &doc, &root, err);
     if (rc == IRB140_OK) {
-        rc = model_of_document(c, root, out, err);
+        rc = read(c, root, out, err);
         yaml_document_delete(&doc);
     }
     yaml_parser_delete(&parser);
@@ -282,19 +312,32 @@ int irb140_model_load_string(const char *text, unsigned long length, const char 
     return rc;
 }
 
-int irb140_model_load(const char *path, irb140_model *out, irb140_error *err)
+int irb140_model_load_string(const char *text, unsigned long length, const char *name,
+                             irb140_model *out, irb140_error *err)
+{
+    return load_text(text, length, name, model_of_document, out, err);
+}
+
+int irb140_payload_load_string(const char *text, unsigned long length, const char *name,
+                               irb140_inertial *out, irb140_error *err)
+{
+    return load_text(text, length, name, payload_of_document, out, err);
+}
+
+/* Read the whole file, then load_text() it: a read error (e.g. a directory) is then an I/O
+ * error, not a YAML one. */
+static int load_path(const char *path, document_reader read, void *out, irb140_error *err)
 {
     irb140_error scratch;
     if (!err) err = &scratch;
     memset(err, 0, sizeof *err);
     if (!path || !out) {
         irb140_internal_set_error(err, IRB140_E_INVAL, "", "no %s given",
-                                  path ? "output model" : "path");
+                                  path ? "output" : "path");
         return IRB140_E_INVAL;
     }
     snprintf(err->file, sizeof err->file, "%s", path);
 
-    /* Read it all first: a read error (e.g. a directory) is then an I/O error, not a YAML one. */
     char *buf;
     size_t len;
     int e;
@@ -309,9 +352,19 @@ int irb140_model_load(const char *path, irb140_model *out, irb140_error *err)
         irb140_internal_set_error(err, IRB140_E_NOMEM, "", "out of memory");
         return IRB140_E_NOMEM;
     }
-    const int rc = irb140_model_load_string(buf, (unsigned long)len, path, out, err);
+    const int rc = load_text(buf, (unsigned long)len, path, read, out, err);
     free(buf);
     return rc;
+}
+
+int irb140_model_load(const char *path, irb140_model *out, irb140_error *err)
+{
+    return load_path(path, model_of_document, out, err);
+}
+
+int irb140_payload_load(const char *path, irb140_inertial *out, irb140_error *err)
+{
+    return load_path(path, payload_of_document, out, err);
 }
 
 #if defined(__GNUC__)
@@ -327,6 +380,7 @@ typedef struct writer {
 } writer;
 
 static void put(writer *w, const char *fmt, ...) PRINTF_LIKE(2, 3);
+static int finish(writer *w, irb140_error *err);
 
 static void put(writer *w, const char *fmt, ...)
 {
@@ -401,12 +455,48 @@ int irb140_model_save(const irb140_model *m, const char *path, irb140_error *err
         put(&w, "    drive: {armature: %.17g, viscous: %.17g, coulomb: %.17g}\n", l->armature,
             l->viscous, l->coulomb);
     }
+    return finish(&w, err);
+}
+
+/* Close the writer; the first error of any write, flush or close as IRB140_E_IO in err. */
+static int finish(writer *w, irb140_error *err)
+{
     /* Buffered data reach the disk only now: a full disk shows up in fflush/fclose. */
-    if (!w.errno_ && fflush(w.f) != 0) w.errno_ = errno;
-    if (fclose(w.f) != 0 && !w.errno_) w.errno_ = errno;
-    if (w.errno_) {
-        irb140_internal_set_error(err, IRB140_E_IO, "", "cannot write: %s", strerror(w.errno_));
+    if (!w->errno_ && fflush(w->f) != 0) w->errno_ = errno;
+    if (fclose(w->f) != 0 && !w->errno_) w->errno_ = errno;
+    if (w->errno_) {
+        irb140_internal_set_error(err, IRB140_E_IO, "", "cannot write: %s", strerror(w->errno_));
         return IRB140_E_IO;
     }
     return IRB140_OK;
+}
+
+int irb140_payload_save(const irb140_inertial *p, const char *comment, const char *path,
+                        irb140_error *err)
+{
+    irb140_error scratch;
+    if (!err) err = &scratch;
+    memset(err, 0, sizeof *err);
+    if (!p || !path) {
+        irb140_internal_set_error(err, IRB140_E_INVAL, "", "no path or no payload");
+        return IRB140_E_INVAL;
+    }
+    snprintf(err->file, sizeof err->file, "%s", path);
+    writer w = {fopen(path, "w"), 0};
+    if (!w.f) {
+        irb140_internal_set_error(err, IRB140_E_IO, "", "cannot open for writing: %s",
+                                  strerror(errno));
+        return IRB140_E_IO;
+    }
+    for (const char *l = comment; l && *l;) {
+        const char *e = strchr(l, '\n');
+        const int n = e ? (int)(e - l) : (int)strlen(l);
+        put(&w, "# %.*s\n", n, l);
+        l += n + (e ? 1 : 0);
+    }
+    put(&w, "# Payload on the flange, SI units; COM in the flange frame, inertia about the COM "
+            "(format: docs/model-file.md).\n");
+    put(&w, "format: " PAYLOAD_FORMAT_ID "\n");
+    put_body(&w, p, "");
+    return finish(&w, err);
 }

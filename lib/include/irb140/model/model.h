@@ -136,6 +136,39 @@ int irb140_model_load_string(const char *text, unsigned long length, const char 
  */
 int irb140_model_save(const irb140_model *model, const char *path, irb140_error *err);
 
+/* ---- payload file (docs/model-file.md, "Payload file") ---------------------------------
+ * A payload is a rigid body fixed to the flange: mass (kg), COM in the flange frame {S_n} (m)
+ * and inertia about the COM, axes of {S_n} (kg·m², {xx, yy, zz, yz, xz, xy}). Put into a
+ * model's `payload` and finalized, it is lumped into link n's spatial inertia (model->derived),
+ * which every dynamics algorithm (RNEA, CRBA, ABA, G, the regressor's π) reads.
+ */
+
+/**
+ * Check a payload as irb140_model_validate() checks a body: finite numbers, mass >= 0,
+ * inertia positive definite (zero for mass 0), principal moments obeying the triangle
+ * inequality. Keys in `err`: mass, com, inertia. Returns 0 or IRB140_E_MODEL.
+ */
+int irb140_payload_validate(const irb140_inertial *payload, irb140_error *err);
+
+/**
+ * Load a payload file (`format: irb140-payload/1`, keys mass, com, inertia, all required) and
+ * validate it. On error `out` is untouched and `err` has file, line, key and reason. Returns 0,
+ * IRB140_E_IO, IRB140_E_PARSE, IRB140_E_MODEL, IRB140_E_INVAL or IRB140_E_NOMEM.
+ */
+int irb140_payload_load(const char *path, irb140_inertial *out, irb140_error *err);
+
+/** As irb140_payload_load(), from a buffer; `name` is the file name in errors. */
+int irb140_payload_load_string(const char *text, unsigned long length, const char *name,
+                               irb140_inertial *out, irb140_error *err);
+
+/**
+ * Write a payload file with full double precision (a load gives it back bit for bit);
+ * `comment` (may be NULL) is written first, each of its lines prefixed with "# ".
+ * Returns 0, IRB140_E_IO or IRB140_E_INVAL.
+ */
+int irb140_payload_save(const irb140_inertial *payload, const char *comment, const char *path,
+                        irb140_error *err);
+
 /** 3×3 symmetric inertia {xx,yy,zz,yz,xz,xy} as a row-major matrix. */
 void irb140_inertia_to_matrix(const double inertia[6], double I[9]);
 

@@ -339,6 +339,73 @@ static void test_external_wrench_is_jacobian_transpose(void **state)
     }
 }
 
+/* The payload is a rigid body on the flange, by two laws the lumping into link n's inertia does
+ * not use: its weight m·g at its COM p_c = p + R c (flange pose from FK) is an external wrench,
+ *   G_with = G_without − Jᵀ [m g; (R c) × m g]   (J: the flange Jacobian, tool_length 0);
+ * its kinetic energy ½ m |v_c|² + ½ ωᵀ (R I_c Rᵀ) ω adds to M
+ *   M_with − M_without = m J_cᵀ J_c + J_ωᵀ R I_c Rᵀ J_ω,   J_c = J_v − [R c]× J_ω. */
+static void test_payload_is_a_body_on_the_flange(void **state)
+{
+    (void)state;
+    irb140_model m0, m1;
+    irb140_data d;
+    build_variant(&variants[0], &m0);
+    m1 = m0;
+    const irb140_inertial P = {3.0, {0.04, 0.02, 0.10}, {0.012, 0.010, 0.008, 0.0005, 0.0, 0.001}};
+    m1.payload = P;
+    assert_int_equal(irb140_model_finalize(&m1, NULL), IRB140_OK);
+    double Ic[9];
+    irb140_inertia_to_matrix(P.inertia, Ic);
+    test_rng r;
+    test_rng_seed(&r, 97);
+    for (int s = 0; s < STATES; ++s) {
+        double q[N], qd[N], qdd[N], J[6 * N], g0[N], g1[N], M0[N * N], M1[N * N];
+        random_state(&r, &m0, q, qd, qdd);
+        irb140_fk(&m0, &d, q, NULL);
+        const irb140_transform F = *irb140_flange(&m0, &d);
+        irb140_jacobian(&m0, &d, q, J);
+        irb140_gravity(&m0, &d, q, g0);
+        irb140_gravity(&m1, &d, q, g1);
+        irb140_crba(&m0, &d, q, M0);
+        irb140_crba(&m1, &d, q, M1);
+        double rc[3], f[3], mo[3], RI[9] = {0}, I0[9] = {0};
+        for (int a = 0; a < 3; ++a) {
+            rc[a] = F.R[3 * a] * P.com[0] + F.R[3 * a + 1] * P.com[1] + F.R[3 * a + 2] * P.com[2];
+            f[a] = P.mass * m0.gravity[a];
+        }
+        mo[0] = rc[1] * f[2] - rc[2] * f[1];
+        mo[1] = rc[2] * f[0] - rc[0] * f[2];
+        mo[2] = rc[0] * f[1] - rc[1] * f[0];
+        for (int a = 0; a < 3; ++a) /* I0 = R Ic Rᵀ */
+            for (int b = 0; b < 3; ++b)
+                for (int k = 0; k < 3; ++k) RI[3 * a + b] += F.R[3 * a + k] * Ic[3 * k + b];
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b)
+                for (int k = 0; k < 3; ++k) I0[3 * a + b] += RI[3 * a + k] * F.R[3 * b + k];
+        double gw[N], Jc[3 * N], dM[N * N];
+        for (int i = 0; i < N; ++i) {
+            const double *w = &J[3 * N]; /* rows 3..5: ω */
+            gw[i] = g0[i];
+            for (int a = 0; a < 3; ++a) gw[i] -= J[a * N + i] * f[a] + J[(3 + a) * N + i] * mo[a];
+            /* J_c = J_v + J_ω × ... : v_c = v + ω × (R c) = v − (R c) × ω */
+            Jc[0 * N + i] = J[0 * N + i] + w[1 * N + i] * rc[2] - w[2 * N + i] * rc[1];
+            Jc[1 * N + i] = J[1 * N + i] + w[2 * N + i] * rc[0] - w[0 * N + i] * rc[2];
+            Jc[2 * N + i] = J[2 * N + i] + w[0 * N + i] * rc[1] - w[1 * N + i] * rc[0];
+        }
+        for (int i = 0; i < N; ++i)
+            for (int j = 0; j < N; ++j) {
+                double v = 0.0;
+                for (int a = 0; a < 3; ++a) v += P.mass * Jc[a * N + i] * Jc[a * N + j];
+                for (int a = 0; a < 3; ++a)
+                    for (int b = 0; b < 3; ++b) v += J[(3 + a) * N + i] * I0[3 * a + b] * J[(3 + b) * N + j];
+                dM[i * N + j] = M1[i * N + j] - M0[i * N + j] - v;
+            }
+        const double zero[N * N] = {0};
+        test_assert_near_vec(g1, gw, N, 1e-10, "G with payload vs G - J^T (weight of the payload)");
+        test_assert_near_vec(dM, zero, N * N, 1e-12, "M with payload - M - kinetic energy of the payload");
+    }
+}
+
 /* Gravity along any direction: G(g) is linear in g, and a custom vector is honoured. */
 static void test_gravity_vector(void **state)
 {
@@ -451,6 +518,7 @@ int main(void)
         cmocka_unit_test(test_regressor_identity),
         cmocka_unit_test(test_external_wrench_is_jacobian_transpose),
         cmocka_unit_test(test_gravity_vector),
+        cmocka_unit_test(test_payload_is_a_body_on_the_flange),
         cmocka_unit_test(test_two_link_closed_form),
         cmocka_unit_test(test_nonfinite_inputs),
     };

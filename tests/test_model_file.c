@@ -278,6 +278,16 @@ static const bad_case bad_cases[] = {
      "  inertia: {xx: 0, yy: 0, zz: 0, yz: 0, xz: 0, xy: 0}\n"
      L_LINKS LINK,
      IRB140_E_MODEL, "payload.inertia", 6, "not positive definite"},
+    {"payload negative mass", L_FORMAT L_GRAVITY
+     "payload:\n  mass: -3\n  com: [0, 0, 0.1]\n"
+     "  inertia: {xx: 0.01, yy: 0.01, zz: 0.01, yz: 0, xz: 0, xy: 0}\n"
+     L_LINKS LINK,
+     IRB140_E_MODEL, "payload.mass", 4, "mass -3 kg is negative"},
+    {"payload triangle inequality", L_FORMAT L_GRAVITY
+     "payload:\n  mass: 3\n  com: [0, 0, 0.1]\n"
+     "  inertia: {xx: 0.01, yy: 0.01, zz: 0.03, yz: 0, xz: 0, xy: 0}\n"
+     L_LINKS LINK,
+     IRB140_E_MODEL, "payload.inertia", 6, "triangle inequality"},
     {"0 links", L_FORMAT L_GRAVITY "links: []\n", IRB140_E_MODEL, "links", 3, "0 links given"},
     {"7 links", HEAD LINK LINK LINK LINK LINK LINK LINK, IRB140_E_MODEL, "links", 3,
      "7 links given"},
@@ -321,6 +331,67 @@ static void test_bad_files(void **state)
         }
     }
     assert_int_equal(failures, 0);
+}
+
+/* A payload file (docs/model-file.md, "Payload file"): its values as written, a bit-exact
+ * round trip, the comment lines, and each kind of bad file with its key, line and reason. */
+static void test_payload_file(void **state)
+{
+    (void)state;
+    static const char text[] = "# a 3 kg tool\nformat: irb140-payload/1\nmass: 3\ncom: [0.04, 0.02, 0.1]\n"
+                               "inertia: {xx: 0.012, yy: 0.01, zz: 0.008, yz: 0.0005, xz: 0, xy: 0.001}\n";
+    irb140_inertial p, back;
+    irb140_error err;
+    assert_int_equal(irb140_payload_load(test_write_file("p.yaml", text), &p, &err), IRB140_OK);
+    const double want[10] = {3, 0.04, 0.02, 0.1, 0.012, 0.01, 0.008, 0.0005, 0, 0.001};
+    const double got[10] = {p.mass, p.com[0], p.com[1], p.com[2], p.inertia[0], p.inertia[1],
+                            p.inertia[2], p.inertia[3], p.inertia[4], p.inertia[5]};
+    assert_memory_equal(got, want, sizeof want);
+    p.com[0] = 1e-3 / 7.0; /* awkward digits */
+    const char *path = test_write_file("p2.yaml", "");
+    assert_int_equal(irb140_payload_save(&p, "line one\nline two", path, &err), IRB140_OK);
+    assert_int_equal(irb140_payload_load(path, &back, &err), IRB140_OK);
+    assert_memory_equal(&p, &back, sizeof p);
+    FILE *f = fopen(path, "r");
+    char line[200] = "";
+    assert_non_null(f);
+    assert_non_null(fgets(line, sizeof line, f));
+    fclose(f);
+    assert_string_equal(line, "# line one\n");
+    static const struct {
+        const char *text, *key, *message;
+        int code, line;
+    } bad[] = {
+        {"format: irb140-payload/1\nmass: -1\ncom: [0, 0, 0]\ninertia: {xx: 1, yy: 1, zz: 1, yz: 0, xz: 0, xy: 0}\n",
+         "mass", "mass -1 kg is negative", IRB140_E_MODEL, 2},
+        {"format: irb140-payload/1\nmass: 1\ncom: [0, 0, 0]\ninertia: {xx: 1, yy: 1, zz: 1, yz: 0, xz: 0, xy: 2}\n",
+         "inertia", "not positive definite", IRB140_E_MODEL, 4},
+        {"format: irb140-payload/1\nmass: 1\ncom: [0, 0, 0]\ninertia: {xx: 1, yy: 1, zz: 3, yz: 0, xz: 0, xy: 0}\n",
+         "inertia", "triangle inequality", IRB140_E_MODEL, 4},
+        {"format: irb140-model/1\nmass: 1\ncom: [0, 0, 0]\ninertia: {xx: 1, yy: 1, zz: 1, yz: 0, xz: 0, xy: 0}\n",
+         "format", "expected 'irb140-payload/1'", IRB140_E_PARSE, 1},
+        {"format: irb140-payload/1\nmass: 1\ninertia: {xx: 1, yy: 1, zz: 1, yz: 0, xz: 0, xy: 0}\n", "com",
+         "missing required key 'com'", IRB140_E_PARSE, 1},
+        {"format: irb140-payload/1\nmass: 1\ncom: [0, 0]\ninertia: {xx: 1, yy: 1, zz: 1, yz: 0, xz: 0, xy: 0}\n",
+         "com", "expected a sequence of 3 numbers", IRB140_E_PARSE, 3},
+        {"format: irb140-payload/1\nmass: 1\ncom: [0, 0, 0]\ninertia: {xx: 1, yy: 1, zz: 1, yz: 0, xz: 0, xy: 0}\n"
+         "density: 3\n", "density", "unknown key 'density'", IRB140_E_PARSE, 5},
+    };
+    int failures = 0;
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; ++k) {
+        irb140_inertial q, sentinel;
+        memset(&q, 0xA5, sizeof q);
+        memset(&sentinel, 0xA5, sizeof sentinel);
+        const char *bp = test_write_file("bad-payload.yaml", bad[k].text);
+        const int rc = irb140_payload_load(bp, &q, &err);
+        if (rc != bad[k].code || strcmp(err.key, bad[k].key) || err.line != bad[k].line ||
+            !strstr(err.message, bad[k].message) || strcmp(err.file, bp) || memcmp(&q, &sentinel, sizeof q)) {
+            print_error("payload case %zu: rc %d key '%s' line %d: %s\n", k, rc, err.key, err.line, err.message);
+            ++failures;
+        }
+    }
+    assert_int_equal(failures, 0);
+    assert_int_equal(irb140_payload_load("no/such/payload.yaml", &p, &err), IRB140_E_IO);
 }
 
 /* The formatted error leads with file:line:col, so that editors can jump there. */
@@ -396,6 +467,7 @@ int main(void)
         cmocka_unit_test(test_save_errors),
         cmocka_unit_test(test_base_text_is_valid),
         cmocka_unit_test(test_bad_files),
+        cmocka_unit_test(test_payload_file),
         cmocka_unit_test(test_error_format),
         cmocka_unit_test(test_load_string_edges),
         cmocka_unit_test(test_angle_unit_anywhere),

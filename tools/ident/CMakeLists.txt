@@ -120,6 +120,53 @@ if(IRB140_BUILD_TESTS)
   ident_refused(log-on-prior
     "the prior command takes no log file"
     prior -d ${_m}/irb140-drives.yaml -o ${_w}/refused.yaml ${_w}/ideal.lcm)
+  # payload identification (docs/identification.md, "Payload"): 5 s of payload-excitation.yaml
+  # under CTC w = 100 with the arm's known model (the plant's rigid bodies + the realistic drive
+  # terms, prior --friction), on a plant carrying a payload the controller is not told about;
+  # the realistic current noise and quantisation are in the log. The estimate's mass and each
+  # COM coordinate must lie within 3 of its standard errors of the truth, and those 3-sigma
+  # bounds within 5 % and 5 mm (the regular expression); the payload file is written.
+  set(_pl ${PROJECT_SOURCE_DIR}/tests/data/payload)
+  add_test(NAME ident.payload-known COMMAND irb140-ident prior ${_dr} --friction -o ${_w}/payload-known.yaml)
+  set_tests_properties(ident.payload-known PROPERTIES FIXTURES_SETUP ident_payload_known)
+  foreach(kg 0.5 3 6)
+    add_test(NAME ident.payload-synth-${kg}kg
+             COMMAND irb140-ident synth -P ${_t}/payload-excitation.yaml -o ${_w}/payload-${kg}kg.lcm ${_dr}
+                     -m ${_w}/payload-known.yaml -c ctc --omega 100 --plant-payload ${_pl}/payload-${kg}kg.yaml)
+    set_tests_properties(ident.payload-synth-${kg}kg PROPERTIES FIXTURES_REQUIRED ident_payload_known
+                         FIXTURES_SETUP ident_payload_${kg})
+    add_test(NAME ident.payload-${kg}kg
+             COMMAND sh -c "rm -f \"$2\" && \"$1\" payload \"$3\" -m \"$4\" -d \"$5\" -p realistic -o \"$2\" --truth-payload \"$6\" --max-sigma 3 && test -s \"$2\" && echo payload-file-ok"
+                     sh ${_id} ${_w}/payload-${kg}kg-identified.yaml ${_w}/payload-${kg}kg.lcm ${_w}/payload-known.yaml
+                     ${_m}/irb140-drives.yaml ${_pl}/payload-${kg}kg.yaml)
+    set_tests_properties(ident.payload-${kg}kg PROPERTIES FIXTURES_REQUIRED "ident_payload_known;ident_payload_${kg}"
+      PASS_REGULAR_EXPRESSION "gate: every error within 3 sigma: mass \\+-[0-4]\\.[0-9]+ %, COM \\+-[0-4]\\.[0-9]+ [0-4]\\.[0-9]+ [0-4]\\.[0-9]+ mm: pass.*payload-file-ok")
+  endforeach()
+  # only joint 1 moves: the payload is not determined; an error naming the condition number and
+  # the weakest parameters, and no payload file
+  add_test(NAME ident.payload-synth-unexcited
+           COMMAND irb140-ident synth -P ${_pl}/joint1-only.yaml -o ${_w}/payload-unexcited.lcm ${_dr}
+                   -m ${_w}/payload-known.yaml -c ctc --omega 100 --plant-payload ${_pl}/payload-3kg.yaml)
+  set_tests_properties(ident.payload-synth-unexcited PROPERTIES FIXTURES_REQUIRED ident_payload_known
+                       FIXTURES_SETUP ident_payload_unexcited)
+  add_test(NAME ident.payload-unexcited
+           COMMAND sh -c "rm -f \"$2\"; \"$1\" payload \"$3\" -m \"$4\" -o \"$2\" && exit 1; test ! -e \"$2\" && echo no-payload-written-ok"
+                   sh ${_id} ${_w}/payload-unexcited.yaml ${_w}/payload-unexcited.lcm ${_w}/payload-known.yaml)
+  set_tests_properties(ident.payload-unexcited PROPERTIES FIXTURES_REQUIRED "ident_payload_known;ident_payload_unexcited"
+    PASS_REGULAR_EXPRESSION "does not determine the payload: condition number .*weakest direction: .*no-payload-written-ok")
+  ident_refused(sigma-without-truth-payload
+    "--max-sigma needs --truth-payload \\(payload command\\): the estimate is scored against the true payload only"
+    payload ${_w}/ideal.lcm -m ${_m}/irb140.yaml --max-sigma 3)
+  ident_refused(plant-payload-on-payload
+    "--plant-payload does not apply to the payload command"
+    payload ${_w}/ideal.lcm -m ${_m}/irb140.yaml --plant-payload ${_pl}/payload-3kg.yaml)
+  # the controller uses it: the thesis trajectory, CTC w = 100, on the realistic drive terms
+  # (irb140-sim -d), with the identified payload given to the controller (--payload): max TCP
+  # error within 1.25x that of the controller told the true payload (scripts/payload.sh --quick,
+  # known arm; the exit status is the check)
+  add_test(NAME ident.payload-track
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/payload.sh --quick ${PROJECT_BINARY_DIR} ${_w}/payload-track)
+  set_tests_properties(ident.payload-track PROPERTIES TIMEOUT 300)
   # end to end against the daemons (scripts/identify.sh --short): irb140-plant (realistic,
   # lockstep) + irb140-rt (lockstep, LCM log), identify from 20 s of excitation, validation
   # within 1.2x the noise floor, closing the loop (max TCP error of the identified model <= the

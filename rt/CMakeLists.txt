@@ -76,6 +76,13 @@ if(IRB140_BUILD_TESTS)
     COMMAND irb140-rt --bus udp://239.255.40.1:47481 --rate 4000 --duration 0.1 --priority 0 -q)
   set_tests_properties(rt_refuses_rate_over_busload_message PROPERTIES
     PASS_REGULAR_EXPRESSION "error: --rate 4000 Hz does not fit CAN FD 1/5 Mbit/s.*at most 10[0-9][0-9] Hz")
+  # --payload: a bad payload file (here a program) is refused before the bus opens, naming the
+  # file, line, key and why
+  add_test(NAME rt_payload_bad_file
+    COMMAND irb140-rt --bus udp://239.255.40.1:47482 --payload ${PROJECT_SOURCE_DIR}/tests/data/payload/joint1-only.yaml
+            --duration 0.1 --priority 0 -q)
+  set_tests_properties(rt_payload_bad_file PROPERTIES
+    PASS_REGULAR_EXPRESSION "irb140-rt: cannot add payload '.*joint1-only.yaml': .*joint1-only.yaml:4:1: name: unknown key 'name'")
   if(NOT IRB140_SANITIZE)
     # The whole thesis trajectory (commands, program, limits, telemetry) without one allocator
     # call on the loop thread after its start: alloc_run.sh exits 1 unless the program completed

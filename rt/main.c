@@ -58,7 +58,9 @@ static int load_setup(const rt_options *o, setup *s)
 {
     irb140_error err;
     memset(&err, 0, sizeof err);
-    if (cli_load_model("irb140-rt", o->model, &s->model) || load_drives(o, s)) return -1;
+    if (cli_load_model("irb140-rt", o->model, &s->model) ||
+        (o->payload && cli_add_payload("irb140-rt", o->payload, &s->model)) || load_drives(o, s))
+        return -1;
     if (o->program) {
         if (irb140_program_load(o->program, &s->program, &err)) {
             print_error("program", &err);

@@ -16,6 +16,7 @@ static const char rt_usage_text[] =
     "\n"
     "  -b, --bus SPEC          vcan0, can0 or udp://GROUP:PORT (default: vcan0 if present, else the user-space bus)\n"
     "  -m, --model FILE        controller's model file (default: the built-in IRB 140)\n"
+    "      --payload FILE      payload file added to the controller's model (docs/model-file.md)\n"
     "  -d, --drives FILE       drive file for scaling (default: the ideal profile, torque = command)\n"
     "  -p, --profile NAME      drive profile in --drives (ideal, realistic)\n"
     "  -c, --controller LAW    ctc (default), pid or pdg\n"
@@ -51,7 +52,7 @@ static const char rt_usage_text[] =
     "  irb140-rt --bus udp://239.255.40.1:47001 --rate 500 --duration 10\n";
 
 enum { O_WAITS = 256, O_PRIO, O_CPU, O_ACT, O_START, O_EXIT, O_TELE, O_MISSING, O_STATS, O_BITRATE,
-       O_IGNORE_BL, O_USER, O_CPU_LAT, O_WAKE_EARLY };
+       O_IGNORE_BL, O_USER, O_CPU_LAT, O_WAKE_EARLY, O_PAYLOAD };
 
 static const struct option long_options[] = {
     {"bus", required_argument, 0, 'b'},      {"model", required_argument, 0, 'm'},
@@ -67,7 +68,7 @@ static const struct option long_options[] = {
     {"missing-limit", required_argument, 0, O_MISSING}, {"stats-hz", required_argument, 0, O_STATS},
     {"bitrate", required_argument, 0, O_BITRATE}, {"ignore-busload", no_argument, 0, O_IGNORE_BL},
     {"user", required_argument, 0, O_USER}, {"cpu-latency", required_argument, 0, O_CPU_LAT},
-    {"wake-early", required_argument, 0, O_WAKE_EARLY},
+    {"wake-early", required_argument, 0, O_WAKE_EARLY}, {"payload", required_argument, 0, O_PAYLOAD},
     {"help", no_argument, 0, 'h'},           {0, 0, 0, 0}};
 
 static int parse_double(const char *opt, const char *text, double lo, double hi, double *out)
@@ -159,6 +160,7 @@ static int apply_plain_option(int c, const char *arg, rt_options *o)
     switch (c) {
     case 'b': o->bus = arg; break;
     case 'm': o->model = arg; break;
+    case O_PAYLOAD: o->payload = arg; break;
     case 'd': o->drives = arg; break;
     case 'p': o->profile = arg; break;
     case 'P': o->program = arg; break;

@@ -6,7 +6,7 @@
 #define IRB140_RT_OPTIONS_H
 
 typedef struct rt_options {
-    const char *bus, *model, *drives, *profile, *program, *lcm, *log, *user;
+    const char *bus, *model, *payload, *drives, *profile, *program, *lcm, *log, *user;
     int controller, waits, priority, cpu, lockstep, activate, start, exit_when_done, telemetry_every, quiet;
     int missing_limit, ignore_busload, cpu_latency;
     double nominal_bitrate, data_bitrate;          /* bit/s */

@@ -32,6 +32,14 @@ if(IRB140_BUILD_TESTS)
   set_tests_properties(irb140-sim.bad-option irb140-sim.missing-program irb140-sim.bad-omega
                        PROPERTIES WILL_FAIL TRUE)
   set_tests_properties(irb140-sim.help PROPERTIES PASS_REGULAR_EXPRESSION "Examples:")
+  # --profile names a profile of --drives; a bad payload file is refused with file, line, key, why
+  add_test(NAME irb140-sim.profile-without-drives COMMAND irb140-sim --profile realistic)
+  set_tests_properties(irb140-sim.profile-without-drives PROPERTIES
+    PASS_REGULAR_EXPRESSION "--profile needs --drives FILE")
+  add_test(NAME irb140-sim.bad-payload
+    COMMAND irb140-sim --payload ${PROJECT_SOURCE_DIR}/tests/data/payload/joint1-only.yaml)
+  set_tests_properties(irb140-sim.bad-payload PROPERTIES
+    PASS_REGULAR_EXPRESSION "cannot add payload '.*joint1-only.yaml': .*joint1-only.yaml:4:1: name: unknown key 'name'")
   if(IRB140_BUILD_PYTHON)
     set_tests_properties(irb140-sim.search PROPERTIES PASS_REGULAR_EXPRESSION "best 1: ")
   endif()

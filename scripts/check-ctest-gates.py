@@ -45,6 +45,16 @@ ALLOWED = {
     r"rt_bad_option": (["--omega: 'nan' is not a number"], REFUSAL),
     r"ident\.bad-.*": (None, "the test's shell prints no-model-written-ok only when identify failed and wrote no "
                              "model; the expression ends with it"),
+    r"ident\.payload-(0\.5|3|6)kg": (None, "the test's shell prints payload-file-ok only after irb140-ident payload "
+                                          "exited 0 (every error within --max-sigma 3) and wrote a non-empty file; "
+                                          "the expression also bounds the printed 3-sigma intervals"),
+    r"ident\.payload-unexcited": (None, "the test's shell prints no-payload-written-ok only when irb140-ident payload "
+                                        "failed and wrote no file; the expression ends with it"),
+    r"rt_payload_bad_file": (["irb140-rt: cannot add payload '.*joint1-only.yaml': .*joint1-only.yaml:4:1: name: "
+                              "unknown key 'name'"], REFUSAL),
+    r"irb140-sim\.profile-without-drives": (["--profile needs --drives FILE"], REFUSAL),
+    r"irb140-sim\.bad-payload": (["cannot add payload '.*joint1-only.yaml': .*joint1-only.yaml:4:1: name: unknown key "
+                                  "'name'"], REFUSAL),
     r"ident\.excite": (["irb140-ident excite: .*condition number"],
                        "irb140-ident excite's last line, after the written program passed the trajectory check"),
     r"ident\.prior-realistic": (["armature 1.671"], "irb140-ident prior's line after the model was written; "

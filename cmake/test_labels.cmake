@@ -15,6 +15,7 @@ set(IRB140_SYSTEM_TESTS
   setup_venv_view setup_web_view view_run_log view_browser_replay view_browser_live
   rt_commands rt_loop_allocation_free ident.e2e-daemons ident.excite ident.prior-realistic
   ident.synth-realistic ident.synth-realistic-val ident.identify-realistic ident.noise-floor-realistic
+  ident.payload-3kg-identified-arm
   python_pip_install irb140-sim.search irb140-sim.search-pid python_sweep)
 set(IRB140_REALTIME_TESTS plant_realtime rt_drops_root rt_cpu_placement)
 

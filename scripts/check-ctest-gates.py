@@ -45,7 +45,7 @@ ALLOWED = {
     r"rt_bad_option": (["--omega: 'nan' is not a number"], REFUSAL),
     r"ident\.bad-.*": (None, "the test's shell prints no-model-written-ok only when identify failed and wrote no "
                              "model; the expression ends with it"),
-    r"ident\.payload-(0\.5|3|6)kg": (None, "the test's shell prints payload-file-ok only after irb140-ident payload "
+    r"ident\.payload-(0\.5|3|6)kg(-identified-arm)?": (None, "the test's shell prints payload-file-ok only after irb140-ident payload "
                                           "exited 0 (every error within --max-sigma 3) and wrote a non-empty file; "
                                           "the expression also bounds the printed 3-sigma intervals"),
     r"ident\.payload-unexcited": (None, "the test's shell prints no-payload-written-ok only when irb140-ident payload "

@@ -142,6 +142,15 @@ if(IRB140_BUILD_TESTS)
     set_tests_properties(ident.payload-${kg}kg PROPERTIES FIXTURES_REQUIRED "ident_payload_known;ident_payload_${kg}"
       PASS_REGULAR_EXPRESSION "gate: every error within 3 sigma: mass \\+-[0-4]\\.[0-9]+ %, COM \\+-[0-4]\\.[0-9]+ [0-4]\\.[0-9]+ [0-4]\\.[0-9]+ mm: pass.*payload-file-ok")
   endforeach()
+  # the same 3 kg log against the arm identified from the realistic excitation (ident.identify-realistic)
+  # instead of the known arm: its model error widens the bounds, which stay within 5 % and 5 mm
+  add_test(NAME ident.payload-3kg-identified-arm
+           COMMAND sh -c "rm -f \"$2\" && \"$1\" payload \"$3\" -m \"$4\" -d \"$5\" -p realistic -o \"$2\" --truth-payload \"$6\" --max-sigma 3 && test -s \"$2\" && echo payload-file-ok"
+                   sh ${_id} ${_w}/payload-3kg-identified-arm.yaml ${_w}/payload-3kg.lcm ${_w}/realistic-identified.yaml
+                   ${_m}/irb140-drives.yaml ${_pl}/payload-3kg.yaml)
+  set_tests_properties(ident.payload-3kg-identified-arm PROPERTIES
+    FIXTURES_REQUIRED "ident_payload_known;ident_payload_3;ident_realistic_model"
+    PASS_REGULAR_EXPRESSION "gate: every error within 3 sigma: mass \\+-[0-4]\\.[0-9]+ %, COM \\+-[0-4]\\.[0-9]+ [0-4]\\.[0-9]+ [0-4]\\.[0-9]+ mm: pass.*payload-file-ok")
   # only joint 1 moves: the payload is not determined; an error naming the condition number and
   # the weakest parameters, and no payload file
   add_test(NAME ident.payload-synth-unexcited

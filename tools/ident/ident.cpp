@@ -260,6 +260,24 @@ Eigen::VectorXd params_of(const irb140_model &m)
     return pi;
 }
 
+irb140_inertial body_of_params(const double *p)
+{
+    irb140_inertial b{};
+    const double m = p[0];
+    b.mass = m;
+    if (!(m > 0.0)) return b;
+    const double c[3] = {p[1] / m, p[2] / m, p[3] / m}, cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+    for (int k = 0; k < 3; ++k) b.com[k] = c[k];
+    // about the COM: I_c = I_o − m(|c|²1 − c cᵀ); stored xx yy zz yz xz xy
+    b.inertia[0] = p[4] - m * (cc - c[0] * c[0]);
+    b.inertia[1] = p[7] - m * (cc - c[1] * c[1]);
+    b.inertia[2] = p[9] - m * (cc - c[2] * c[2]);
+    b.inertia[3] = p[8] + m * c[1] * c[2];
+    b.inertia[4] = p[6] + m * c[0] * c[2];
+    b.inertia[5] = p[5] + m * c[0] * c[1];
+    return b;
+}
+
 bool model_from_params(const irb140_model &g, const Eigen::VectorXd &pi, irb140_model &out, std::string &err)
 {
     out = g;
@@ -268,22 +286,11 @@ bool model_from_params(const irb140_model &g, const Eigen::VectorXd &pi, irb140_
     for (int k = 0; k < 6; ++k) out.payload.inertia[k] = 0.0;
     for (int i = 0; i < 6; ++i) {
         const double *p = pi.data() + 10 * i;
-        irb140_inertial &b = out.link[i].body;
-        const double m = p[0];
-        if (!(m > 0.0)) {
-            err = "link " + std::to_string(i + 1) + ": mass " + std::to_string(m) + " is not positive";
+        if (!(p[0] > 0.0)) {
+            err = "link " + std::to_string(i + 1) + ": mass " + std::to_string(p[0]) + " is not positive";
             return false;
         }
-        const double c[3] = {p[1] / m, p[2] / m, p[3] / m}, cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
-        b.mass = m;
-        for (int k = 0; k < 3; ++k) b.com[k] = c[k];
-        // about the COM: I_c = I_o − m(|c|²1 − c cᵀ); stored xx yy zz yz xz xy
-        b.inertia[0] = p[4] - m * (cc - c[0] * c[0]);
-        b.inertia[1] = p[7] - m * (cc - c[1] * c[1]);
-        b.inertia[2] = p[9] - m * (cc - c[2] * c[2]);
-        b.inertia[3] = p[8] + m * c[1] * c[2];
-        b.inertia[4] = p[6] + m * c[0] * c[2];
-        b.inertia[5] = p[5] + m * c[0] * c[1];
+        out.link[i].body = body_of_params(p);
         out.link[i].armature = std::max(0.0, pi(60 + 3 * i));
         out.link[i].viscous = std::max(0.0, pi(61 + 3 * i));
         out.link[i].coulomb = std::max(0.0, pi(62 + 3 * i));

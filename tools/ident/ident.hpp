@@ -89,6 +89,11 @@ struct RefineResult {
 bool refine(const BaseParams &bp, const Stack &st, const WlsResult &w, const irb140_model &nominal,
             const Options &o, RefineResult &r, std::string &err);
 
+// The body (mass, COM, inertia about the COM, in the link's frame) of a link's 10 parameters
+// [m, m c, I_o] about its frame's origin (irb140_model_parameters' order); mass 0 and no
+// COM when m <= 0.
+irb140_inertial body_of_params(const double *p);
+
 // A model with the parameters π (links' inertia, armature, viscous, coulomb) on `geometry`.
 bool model_from_params(const irb140_model &geometry, const Eigen::VectorXd &pi, irb140_model &out, std::string &err);
 Eigen::VectorXd params_of(const irb140_model &m);

@@ -12,33 +12,6 @@ using Mat10 = Eigen::Matrix<double, 10, 10>;
 
 static const char *const phi_names[10] = {"m", "m*cx", "m*cy", "m*cz", "Ixx", "Ixy", "Ixz", "Iyy", "Iyz", "Izz"};
 
-Vec10 phi_of_payload(const irb140_inertial &p)
-{
-    const double *c = p.com, m = p.mass, cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
-    const double *I = p.inertia; // xx yy zz yz xz xy, about the COM
-    Vec10 f;
-    // I_o = I_c + m(|c|²1 − c cᵀ) (parallel axes), in the regressor's order
-    f << m, m * c[0], m * c[1], m * c[2], I[0] + m * (cc - c[0] * c[0]), I[5] - m * c[0] * c[1],
-        I[4] - m * c[0] * c[2], I[1] + m * (cc - c[1] * c[1]), I[3] - m * c[1] * c[2], I[2] + m * (cc - c[2] * c[2]);
-    return f;
-}
-
-irb140_inertial payload_of_phi(const Vec10 &f)
-{
-    irb140_inertial p{};
-    p.mass = f(0);
-    const double m = f(0) > 0 ? f(0) : 1.0;
-    for (int k = 0; k < 3; ++k) p.com[k] = f(1 + k) / m;
-    const double *c = p.com, cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
-    p.inertia[0] = f(4) - p.mass * (cc - c[0] * c[0]);
-    p.inertia[1] = f(7) - p.mass * (cc - c[1] * c[1]);
-    p.inertia[2] = f(9) - p.mass * (cc - c[2] * c[2]);
-    p.inertia[3] = f(8) + p.mass * c[1] * c[2];
-    p.inertia[4] = f(6) + p.mass * c[0] * c[2];
-    p.inertia[5] = f(5) + p.mass * c[0] * c[1];
-    return p;
-}
-
 // Rows A (n × 10, the last link's regressor columns) and b = τ − Y π_arm of the kept equations.
 static void payload_rows(const irb140_model &arm0, const Data &d, Eigen::MatrixXd &A, Eigen::VectorXd &b,
                          std::vector<int> &joint)
@@ -152,7 +125,7 @@ struct PayloadCost {
 
 static bool consistent(const Vec10 &phi)
 {
-    const irb140_inertial p = payload_of_phi(phi);
+    const irb140_inertial p = body_of_params(phi.data());
     return p.mass > 0 && irb140_payload_validate(&p, nullptr) == IRB140_OK;
 }
 
@@ -194,7 +167,7 @@ static void payload_consistent(PayloadFit &f)
 // Mass and COM of φ with their std (first order: c = h/m, ∂c/∂m = −h/m², ∂c/∂h = 1/m).
 static void payload_uncertainty(PayloadFit &f)
 {
-    f.payload = payload_of_phi(f.phi);
+    f.payload = body_of_params(f.phi.data());
     f.mass_std = f.phi_std(0);
     const double m = f.phi(0);
     Eigen::Matrix<double, 3, 4> J = Eigen::Matrix<double, 3, 4>::Zero();

@@ -33,9 +33,6 @@ struct PayloadFit {
 // the column-scaled A above o.max_cond, naming the weakest parameters) or too few rows.
 bool identify_payload(const irb140_model &arm, const Data &d, const Options &o, PayloadFit &f, std::string &err);
 
-// φ of a payload (mass, COM, inertia about the COM in {S_6}) and back.
-Eigen::Matrix<double, 10, 1> phi_of_payload(const irb140_inertial &p);
-irb140_inertial payload_of_phi(const Eigen::Matrix<double, 10, 1> &phi);
 
 } // namespace ident
 #endif

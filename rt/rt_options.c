@@ -22,6 +22,7 @@ static const char rt_usage_text[] =
     "      --lockstep-guard MS with --bus-file --lockstep: longest wait for TIME on every bus (default 200)\n"
     "      --verbose-boot      with --bus-file: print every SDO download of the boot\n"
     "  -m, --model FILE        controller's model file (default: the built-in IRB 140)\n"
+    "      --payload FILE      payload file added to the controller's model (docs/model-file.md)\n"
     "  -d, --drives FILE       drive file for scaling (default: the ideal profile, torque = command)\n"
     "  -p, --profile NAME      drive profile in --drives (ideal, realistic)\n"
     "  -c, --controller LAW    ctc (default), pid or pdg\n"
@@ -58,7 +59,7 @@ static const char rt_usage_text[] =
     "  irb140-rt --bus-file models/irb140-bus.yaml --rate 500 --mode CSP --activate   # CiA 402 drives\n";
 
 enum { O_WAITS = 256, O_PRIO, O_CPU, O_ACT, O_START, O_EXIT, O_TELE, O_MISSING, O_STATS, O_BITRATE,
-       O_IGNORE_BL, O_USER, O_CPU_LAT, O_WAKE_EARLY, O_BUS_FILE, O_MODE, O_GUARD, O_VBOOT };
+       O_IGNORE_BL, O_USER, O_CPU_LAT, O_WAKE_EARLY, O_BUS_FILE, O_MODE, O_GUARD, O_VBOOT, O_PAYLOAD };
 
 static const struct option long_options[] = {
     {"bus", required_argument, 0, 'b'},      {"model", required_argument, 0, 'm'},
@@ -76,7 +77,7 @@ static const struct option long_options[] = {
     {"user", required_argument, 0, O_USER}, {"cpu-latency", required_argument, 0, O_CPU_LAT},
     {"wake-early", required_argument, 0, O_WAKE_EARLY}, {"bus-file", required_argument, 0, O_BUS_FILE},
     {"mode", required_argument, 0, O_MODE}, {"lockstep-guard", required_argument, 0, O_GUARD},
-    {"verbose-boot", no_argument, 0, O_VBOOT},
+    {"verbose-boot", no_argument, 0, O_VBOOT}, {"payload", required_argument, 0, O_PAYLOAD},
     {"help", no_argument, 0, 'h'},           {0, 0, 0, 0}};
 
 static int parse_double(const char *opt, const char *text, double lo, double hi, double *out)
@@ -170,6 +171,7 @@ static int apply_plain_option(int c, const char *arg, rt_options *o)
     switch (c) {
     case 'b': o->bus = arg; break;
     case 'm': o->model = arg; break;
+    case O_PAYLOAD: o->payload = arg; break;
     case 'd': o->drives = arg; break;
     case 'p': o->profile = arg; break;
     case 'P': o->program = arg; break;

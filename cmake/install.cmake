@@ -1,8 +1,9 @@
 # Install rules and the package files: `cmake --install build --prefix PREFIX` installs
-#   bin/                 irb140-rt, irb140-plant, irb140-kin, irb140-sim, irb140-top, irb140-plots, irb140-spy-gui
+#   bin/                 irb140-rt, irb140-cmd, irb140-plant, irb140-kin, irb140-sim, irb140-top, irb140-ident,
+#                        irb140-dbc-gen, irb140-drive-gains, irb140-plots, irb140-spy-gui
 #   lib/                 libirb140 (+ libirb140_lcm, the generated LCM C types), cmake/irb140/, pkgconfig/irb140.pc
 #   include/irb140/      the library's public headers; include/irb140/lcm/ the generated LCM C headers
-#   share/irb140/        models/, trajectories/, dbc/irb140.dbc, lcm_types/*.lcm, python/ (lcm-gen Python types),
+#   share/irb140/        models/ (with the drive EDS), trajectories/, dbc/irb140.dbc, lcm_types/*.lcm, python/ (lcm-gen Python types),
 #                        java/irb140_lcmtypes.jar (when built)
 # Downstream: find_package(irb140) → irb140::irb140 (and irb140::lcm), or pkg-config irb140.
 # Included at the end of the top-level CMakeLists.txt, after every target exists.
@@ -34,7 +35,7 @@ endif()
 install(EXPORT irb140Targets NAMESPACE irb140:: DESTINATION ${IRB140_CMAKE_DIR})
 
 # Daemons and tools that this build has.
-foreach(prog irb140-rt irb140-plant irb140-kin irb140-sim irb140-top irb140-ident)
+foreach(prog irb140-rt irb140-plant irb140-kin irb140-sim irb140-top irb140-ident irb140-cmd irb140-dbc-gen irb140-drive-gains)
   if(TARGET ${prog})
     install(TARGETS ${prog} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()
@@ -50,7 +51,7 @@ if(DEFINED IRB140_SPY_JAR)
 endif()
 
 # Data: models, programs, LCM type definitions, the CAN database.
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/ DESTINATION ${IRB140_SHARE_DIR}/models FILES_MATCHING PATTERN "*.yaml")
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/ DESTINATION ${IRB140_SHARE_DIR}/models FILES_MATCHING PATTERN "*.yaml" PATTERN "*.eds")
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/trajectories/ DESTINATION ${IRB140_SHARE_DIR}/trajectories
         FILES_MATCHING PATTERN "*.yaml")
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/lcm_types/ DESTINATION ${IRB140_SHARE_DIR}/lcm_types FILES_MATCHING PATTERN "*.lcm")

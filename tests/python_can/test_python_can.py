@@ -177,7 +177,10 @@ def c_to_python(peer, port):
 def socket_inodes(pid):
     inodes = set()
     for fd in os.listdir(f"/proc/{pid}/fd"):
-        link = os.readlink(f"/proc/{pid}/fd/{fd}")
+        try:
+            link = os.readlink(f"/proc/{pid}/fd/{fd}")
+        except FileNotFoundError:  # closed since the listing (the logger reads files as it starts)
+            continue
         if link.startswith("socket:["):
             inodes.add(link[8:-1])
     return inodes
@@ -216,7 +219,10 @@ def logger(peer, port, workdir):
         # The logger writes each frame before it reads the next: once its queue is empty, it
         # has read the last frame, so every frame before it is written.
         deadline = time.monotonic() + WAIT_S
-        while queued_bytes(proc.pid, port):
+        while True:
+            check(proc.poll() is None, f"can.logger exited ({proc.returncode}) before reading every frame")
+            if not queued_bytes(proc.pid, port):
+                break
             check(time.monotonic() < deadline, "can.logger stopped reading its socket")
             os.sched_yield()
     finally:

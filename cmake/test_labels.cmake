@@ -19,8 +19,7 @@ set(IRB140_SYSTEM_TESTS
   python_pip_install irb140-sim.search irb140-sim.search-pid python_sweep)
 set(IRB140_REALTIME_TESTS plant_realtime rt_drops_root rt_cpu_placement)
 # The tests that install into the build's one venv (pip, each its requirement files): each is a
-# setup of every venv fixture, so that no test using the venv runs while pip rewrites it (a
-# test reading package metadata then died on a half-written dist-info).
+# setup of every venv fixture, so that no test using the venv runs while pip may rewrite it.
 set(IRB140_VENV_SETUP_TESTS setup_venv setup_venv_pinocchio setup_venv_plots setup_venv_view)
 set(IRB140_VENV_FIXTURES python_venv venv_pinocchio venv_plots venv_view)
 

@@ -96,10 +96,13 @@ set_tests_properties(online_move_ruckig PROPERTIES FIXTURES_REQUIRED python_venv
 add_executable(irb140-topp-export timing/topp_export.c)
 target_link_libraries(irb140-topp-export PRIVATE irb140 m)
 target_compile_definitions(irb140-topp-export PRIVATE _POSIX_C_SOURCE=200809L)
-add_test(NAME timing_toppra
-  COMMAND ${PROJECT_BINARY_DIR}/venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/timing/test_toppra.py
-          --export $<TARGET_FILE:irb140-topp-export>
-          ${PROJECT_SOURCE_DIR}/trajectories/thesis_max.yaml ${PROJECT_SOURCE_DIR}/trajectories/rapid_max.yaml)
-set_tests_properties(timing_toppra PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 600
-  LABELS "python"
-  ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;IRB140_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+# (it imports the package: not under the sanitizers, which build none)
+if(IRB140_BUILD_PYTHON)
+  add_test(NAME timing_toppra
+    COMMAND ${PROJECT_BINARY_DIR}/venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/timing/test_toppra.py
+            --export $<TARGET_FILE:irb140-topp-export>
+            ${PROJECT_SOURCE_DIR}/trajectories/thesis_max.yaml ${PROJECT_SOURCE_DIR}/trajectories/rapid_max.yaml)
+  set_tests_properties(timing_toppra PROPERTIES FIXTURES_REQUIRED python_venv TIMEOUT 600
+    LABELS "python"
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;IRB140_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+endif()

@@ -37,12 +37,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *d, size_t n)
         ready = 1;
     }
     irb140_msg_command_t msg;
+    memset(&msg, 0, sizeof msg);
     int used = irb140_msg_command_t_decode(d, 0, (int)n, &msg);
-    if (used < 0) return 0;
+    if (used < 0) { /* a decode that failed after the string keeps it: free it, as the bridge does */
+        irb140_msg_command_t_decode_cleanup(&msg);
+        return 0;
+    }
     rt_exec_command cmd;
     char reason[200];
     if (rt_bridge_validate_command(&msg, &model, cfg, &cmd, reason, sizeof reason) == 0) {
-        if (cmd.kind < RT_EXEC_CMD_ACTIVATE || cmd.kind > RT_EXEC_CMD_MOVE_TO_START) __builtin_trap();
+        if (cmd.kind < RT_EXEC_CMD_ACTIVATE || cmd.kind > RT_EXEC_CMD_STOP) __builtin_trap();
 #ifdef FUZZ_STRICT
         /* What validation should also guarantee (docs/reliability.md, open findings): today
            omega = 1e-300 passes "(0, 2000]" and gives kp = omega² = 0, and a denormal kp or kd

@@ -20,7 +20,7 @@ build: deps configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 # the whole system: ODE plant + executive over CAN, the thesis trajectory with CTC ω = 100
-# (RUN_ARGS="--controller pid", "--profile realistic", "--realtime", "--program FILE")
+# (RUN_ARGS="--controller pid", "--profile realistic", "--mode CSP", "--realtime", "--program FILE")
 RUN_ARGS ?=
 run: build
 	scripts/run-demo.sh --build $(BUILD) $(RUN_ARGS)

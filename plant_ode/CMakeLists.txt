@@ -16,8 +16,7 @@ add_executable(irb140-plant plant_main.c plant_options.c drive_node.c sync_clock
 target_link_libraries(irb140-plant PRIVATE irb140_plant_core irb140_lcm irb140::cli)
 target_compile_definitions(irb140-plant PRIVATE
   PLANT_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/irb140.yaml"
-  PLANT_DEFAULT_DRIVES="${PROJECT_SOURCE_DIR}/models/irb140-drives.yaml"
-  PLANT_DEFAULT_BUS_FILE="${PROJECT_SOURCE_DIR}/models/irb140-bus.yaml")
+  PLANT_DEFAULT_DRIVES="${PROJECT_SOURCE_DIR}/models/irb140-drives.yaml")
 
 if(IRB140_BUILD_TESTS)
   pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)

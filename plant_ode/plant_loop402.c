@@ -16,7 +16,9 @@ static int load_bus_file(const plant_loop *p, irb140_bus_config *cfg)
 {
     irb140_error err;
     char msg[600];
-    if (irb140_bus_config_load(p->opt.bus_file, cfg, &err) ||
+    const int loaded = p->opt.bus_file ? irb140_bus_config_load(p->opt.bus_file, cfg, &err)
+                                       : irb140_bus_config_builtin(cfg, &err);
+    if (loaded ||
         (p->opt.bus && irb140_bus_config_set_specs(cfg, p->opt.bus, &err))) {
         irb140_error_format(&err, msg, sizeof msg);
         fprintf(stderr, "irb140-plant: %s\n", msg);

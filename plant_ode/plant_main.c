@@ -33,8 +33,8 @@ int main(int argc, char **argv)
     plant_ode_init();
     rc = plant_loop_setup(&p);
     if (!rc && p.opt.export_eds) rc = plant_loop402_export_eds(&p, p.opt.export_eds);
-    else if (!rc && p.opt.bus_file && p.opt.bench > 0) rc = plant_bench402_run(&p);
-    else if (!rc && p.opt.bus_file) rc = plant_loop402_run(&p, &g_stop);
+    else if (!rc && !p.opt.private_protocol && p.opt.bench > 0) rc = plant_bench402_run(&p);
+    else if (!rc && !p.opt.private_protocol) rc = plant_loop402_run(&p, &g_stop);
     else if (!rc) rc = p.opt.bench > 0 ? plant_bench_run(&p) : plant_loop_run_bus(&p, &g_stop);
     if (plant_loop_close(&p)) rc = 1;
     plant_ode_close();

@@ -20,13 +20,15 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: irb140-plant [options]\n"
-            "  -b, --bus SPEC        vcan0, can0 or udp://GROUP:PORT (default: vcan0 if present, else %s);\n"
-            "                        with --bus-file SPEC[,SPEC]: replaces the file's buses' specs\n"
-            "      --bus-file FILE   CANopen network (format irb140-bus/1, e.g. models/irb140-bus.yaml):\n"
-            "                        the drives are CiA 301/402 slaves (default: the drive protocol)\n"
+            "The drives are CiA 301/402 slaves of a CANopen network: by default the arm's, built in\n"
+            "(models/irb140-bus.yaml: three buses udp://239.255.40.1:47000, 47001, 47002).\n"
+            "      --bus-file FILE   the network of FILE instead (irb140-bus/1, docs/can-protocol.md)\n"
+            "  -b, --bus SPEC[,SPEC] replace the network's buses, in order: vcan0, can0 or udp://GROUP:PORT\n"
             "      --export-eds FILE write the CiA 402 drive's EDS (CiA 306) and exit\n"
-            "      --sync-timeout MS with --bus-file, real time: a drive without SYNC this long sends\n"
-            "                        EMCY 0x8100 (default: CiA 301's 1.5 x 0x1006)\n"
+            "      --sync-timeout MS real time: a drive without SYNC this long sends EMCY 0x8100\n"
+            "                        (default: CiA 301's 1.5 x 0x1006)\n"
+            "      --private-protocol the former private drive protocol instead (one CAN FD bus SPEC,\n"
+            "                        default vcan0 if present, else %s; being retired)\n"
             "  -m, --model FILE      model file (default %s)\n"
             "  -d, --drives FILE     drive file (default %s)\n"
             "  -p, --profile NAME    drive profile: ideal or realistic (default ideal)\n"
@@ -77,10 +79,6 @@ static void set_defaults(plant_options *o)
     o->seed = 1;
 }
 
-#ifndef PLANT_DEFAULT_BUS_FILE
-#define PLANT_DEFAULT_BUS_FILE "models/irb140-bus.yaml"
-#endif
-
 /* One option c with its argument. Returns 0, or 2 on a usage error. */
 static int take_option(plant_options *o, int c, char *arg)
 {
@@ -108,6 +106,7 @@ static int take_option(plant_options *o, int c, char *arg)
     case 1000: o->bus_file = arg; break;
     case 1001: o->export_eds = arg; break;
     case 1002: o->sync_timeout_ms = atof(arg); break;
+    case 1003: o->private_protocol = 1; break;
     case 'h': usage(stdout); exit(0);
     default: usage(stderr); return 2;
     }
@@ -123,6 +122,11 @@ static int check_options(const plant_options *o)
     if (!(o->rate > 0 && o->rate <= 20000) || !(o->inner_step >= 0) || o->watchdog < 1 || o->truth_every < 1) {
         fprintf(stderr, "irb140-plant: --rate must be in (0, 20000], --inner-step > 0, --watchdog >= 1, "
                         "--truth-every >= 1\n");
+        return 2;
+    }
+    if (o->private_protocol && (o->bus_file || o->export_eds)) {
+        fprintf(stderr, "irb140-plant: --private-protocol has no %s (its drives are not CANopen nodes)\n",
+                o->bus_file ? "--bus-file" : "--export-eds");
         return 2;
     }
     return 0;
@@ -141,13 +145,12 @@ int plant_options_parse(int argc, char **argv, plant_options *o)
         {"integrator", required_argument, 0, 'I'}, {"lcm", required_argument, 0, 'L'},
         {"truth-every", required_argument, 0, 'E'},
         {"bus-file", required_argument, 0, 1000}, {"export-eds", required_argument, 0, 1001},
-        {"sync-timeout", required_argument, 0, 1002},
+        {"sync-timeout", required_argument, 0, 1002}, {"private-protocol", no_argument, 0, 1003},
         {"help", no_argument, 0, 'h'},          {0, 0, 0, 0}};
     set_defaults(o);
     int c;
     while ((c = getopt_long(argc, argv, "b:m:d:p:r:s:I:L:E:lq:S:w:t:T:B:vh", longs, NULL)) != -1)
         if (take_option(o, c, optarg)) return 2;
     if (optind < argc) { usage(stderr); return 2; }
-    if (o->export_eds && !o->bus_file) o->bus_file = PLANT_DEFAULT_BUS_FILE;
     return check_options(o);
 }

@@ -42,33 +42,30 @@ if(IRB140_BUILD_TESTS)
   # user-space bus port and LCM port so that ctest -j works. Thresholds catch real regressions
   # (a sign error in C q̇ gives hundreds of µm; see docs/results.md for the measured figures).
   set(sys ${CMAKE_CURRENT_SOURCE_DIR}/tests/system_run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  add_test(NAME rt_thesis_ctc_lockstep COMMAND ${sys} 47401 7901 3.3 "--lockstep" -- --lockstep)
-  add_test(NAME rt_thesis_pid_lockstep COMMAND ${sys} 47402 7902 1000 "--lockstep" -- --lockstep --controller pid)
-  # Real time on a shared machine: run alone, ask for SCHED_FIFO (refused → a warning), and
-  # allow the scheduler's pauses a few more cycles before the feedback watchdog trips. The
-  # plant's periods are locked to SYNC: a real-time run gives the lockstep figure (2.772 um
-  # CTC) when nothing is late; the machine's hiccups short of a stall (wake-ups up to 3/4 of a
-  # period late, frames carried forward) gave up to 23.7 um here; the bound allows 2x that
+  # The former private drive protocol, while it is retired: the one run that keeps it honest.
+  add_test(NAME rt_thesis_ctc_lockstep_private_protocol
+    COMMAND ${sys} 47401 7901 3.3 "--lockstep --private-protocol" -- --lockstep --private-protocol)
+  # Real time on a shared machine, on the built-in CANopen network (three buses: the groups
+  # 239.255.40.1-3 on one port): run alone, ask for SCHED_FIFO (refused → a warning), and
+  # allow the scheduler's pauses more time before the drives' SYNC watchdog (EMCY 8100h; CiA
+  # 301's default 1.5 x 1006h = 1.5 ms trips on any such pause) and the executive's feedback
+  # watchdog trip. The plant's periods are locked to SYNC: a real-time run gives about the
+  # lockstep figure (2.769 um CTC) when nothing is late; the machine's hiccups short of a stall
+  # (late wake-ups, frames carried forward) gave up to 23.7 um here; the bound allows 2x that
   # (a stale state used as is gives 400-830 um, a sign error in C q̇ hundreds). A machine stall
   # makes a run inconclusive (stall.sh: ctest "Skipped").
-  add_test(NAME rt_thesis_ctc_realtime COMMAND ${sys} 47403 7903 50 "--watchdog 500" -- --priority 80 --missing-limit 20)
+  add_test(NAME rt_thesis_ctc_realtime COMMAND ${sys} 47403 7903 50 "--sync-timeout 500" -- --priority 80 --missing-limit 20)
   # the same with the spin before each deadline (system_run.sh: no cycle starts before its deadline)
-  add_test(NAME rt_thesis_ctc_realtime_wake_early COMMAND ${sys} 47409 7909 50 "--watchdog 500" -- --priority 80 --missing-limit 20 --wake-early 50)
+  add_test(NAME rt_thesis_ctc_realtime_wake_early COMMAND ${sys} 47409 7909 50 "--sync-timeout 500" -- --priority 80 --missing-limit 20 --wake-early 50)
   # (PID runs in lockstep only: in real time it would check nothing the CTC runs do not)
   set_tests_properties(rt_thesis_ctc_realtime rt_thesis_ctc_realtime_wake_early PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL:" SKIP_RETURN_CODE 77
     LABELS realtime)
-  set_tests_properties(rt_thesis_ctc_lockstep rt_thesis_pid_lockstep PROPERTIES
+  set_tests_properties(rt_thesis_ctc_lockstep_private_protocol PROPERTIES
     PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL:" LABELS system)
-  # The plant starts away from the program's start: --start first runs the MoveJ to it, built
-  # and limit-checked by the trajectory builder; the program then runs from where it begins
-  # (a run from the wrong start would miss the 3.3 um by millimetres).
-  add_test(NAME rt_move_to_start_lockstep COMMAND ${sys} 47410 7910 3.3 "--lockstep --q0 10,-5,8,20,-15,30" -- --lockstep)
-  set_tests_properties(rt_move_to_start_lockstep PROPERTIES
-    PASS_REGULAR_EXPRESSION "moves to the start: 1 .*PASS: max TCP" FAIL_REGULAR_EXPRESSION "FAIL:" LABELS system)
-  # The same runs on the CANopen network (models/irb140-bus.yaml: the executive as the CiA
-  # 301/402 master, the plant's drives as CiA 402 slaves, three user-space buses): CST + CTC
-  # gives the private protocol's figure (2.769 um), PID its 956 um. CSP (607Ah = the position
+  # Lockstep on the CANopen network of models/irb140-bus.yaml (the executive as the CiA 301/402
+  # master, the plant's drives as CiA 402 slaves, three user-space buses): CST + CTC gives
+  # 2.769 um (the private protocol's figure), PID 956 um. CSP (607Ah = the position
   # of the next SYNC, the CTC torque as 60B2h, the drives' 8 kHz position/velocity loops):
   # 24.3 um. CSV: 309 um — the drives' velocity loop lets joint 3 drift (an open point of the
   # precision work, docs/plant.md); the bound guards the path, not a goal.
@@ -81,19 +78,24 @@ if(IRB140_BUILD_TESTS)
     COMMAND ${sys} 47466,47467,47468 7962 400 "--lockstep --bus-file ${bus_file}" -- --lockstep --bus-file ${bus_file} --mode CSV)
   add_test(NAME rt_canopen_thesis_csp_lockstep
     COMMAND ${sys} 47469,47470,47471 7963 30 "--lockstep --bus-file ${bus_file}" -- --lockstep --bus-file ${bus_file} --mode CSP)
+  # The plant starts away from the program's start: --start first runs the MoveJ to it, built
+  # and limit-checked by the trajectory builder; the program then runs from where it begins
+  # (a run from the wrong start would miss the 3.3 um by millimetres).
   add_test(NAME rt_canopen_move_to_start_lockstep
     COMMAND ${sys} 47472,47473,47474 7964 3.3 "--lockstep --bus-file ${bus_file} --q0 10,-5,8,20,-15,30" -- --lockstep --bus-file ${bus_file})
   set_tests_properties(rt_canopen_thesis_ctc_lockstep rt_canopen_thesis_pid_lockstep rt_canopen_thesis_csv_lockstep
-    rt_canopen_thesis_csp_lockstep rt_canopen_move_to_start_lockstep PROPERTIES
+    rt_canopen_thesis_csp_lockstep PROPERTIES
     PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL:" LABELS system)
+  set_tests_properties(rt_canopen_move_to_start_lockstep PROPERTIES
+    PASS_REGULAR_EXPRESSION "moves to the start: 1 .*PASS: max TCP" FAIL_REGULAR_EXPRESSION "FAIL:" LABELS system)
   add_test(NAME rt_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/commands.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 47404 7904)
   set_tests_properties(rt_commands PROPERTIES RUN_SERIAL TRUE)
   # The bus-load check refuses a rate the configured bus cannot carry, and says why.
   add_test(NAME rt_refuses_rate_over_busload
-    COMMAND irb140-rt --bus udp://239.255.40.1:47480 --rate 4000 --duration 0.1 --priority 0 -q)
+    COMMAND irb140-rt --private-protocol --bus udp://239.255.40.1:47480 --rate 4000 --duration 0.1 --priority 0 -q)
   set_tests_properties(rt_refuses_rate_over_busload PROPERTIES WILL_FAIL TRUE)
   add_test(NAME rt_refuses_rate_over_busload_message
-    COMMAND irb140-rt --bus udp://239.255.40.1:47481 --rate 4000 --duration 0.1 --priority 0 -q)
+    COMMAND irb140-rt --private-protocol --bus udp://239.255.40.1:47481 --rate 4000 --duration 0.1 --priority 0 -q)
   set_tests_properties(rt_refuses_rate_over_busload_message PROPERTIES
     PASS_REGULAR_EXPRESSION "error: --rate 4000 Hz does not fit CAN FD 1/5 Mbit/s.*at most 10[0-9][0-9] Hz")
   # --payload: a bad payload file (here a program) is refused before the bus opens, naming the
@@ -174,7 +176,7 @@ if(IRB140_BUILD_TESTS)
   # Bad options are refused with the option named.
   add_test(NAME rt_bad_option COMMAND irb140-rt --omega nan)
   set_tests_properties(rt_bad_option PROPERTIES PASS_REGULAR_EXPRESSION "--omega: 'nan' is not a number")
-  set_tests_properties(rt_thesis_ctc_lockstep rt_thesis_pid_lockstep rt_thesis_ctc_realtime rt_commands
+  set_tests_properties(rt_thesis_ctc_lockstep_private_protocol rt_thesis_ctc_realtime rt_commands
     PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "PASS")
 endif()
 

@@ -63,7 +63,8 @@ static int load(const rt_options *o, irb140_bus_config *cfg, irb140_bus_mode *mo
     irb140_error err;
     memset(&err, 0, sizeof err);
     char msg[800];
-    if (irb140_bus_config_load(o->bus_file, cfg, &err) || (o->bus && irb140_bus_config_set_specs(cfg, o->bus, &err))) {
+    const int loaded = o->bus_file ? irb140_bus_config_load(o->bus_file, cfg, &err) : irb140_bus_config_builtin(cfg, &err);
+    if (loaded || (o->bus && irb140_bus_config_set_specs(cfg, o->bus, &err))) {
         irb140_error_format(&err, msg, sizeof msg);
         fprintf(stderr, "irb140-rt: bus file: %s\n", msg);
         return -1;

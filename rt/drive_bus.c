@@ -180,6 +180,7 @@ int rt_drive_bus_exchange(rt_drive_bus *db, int64_t deadline_ns, int64_t *io_ns)
             j->missing++;
             db->count.frames_lost++;
         }
+        j->position_age = j->missing; /* one frame carries the whole state */
     }
     if (io_ns) *io_ns = (fresh == db->dof ? last : rt_drive_bus_now_ns()) - t0;
     return fresh;

@@ -31,6 +31,7 @@ typedef struct rt_drive_bus_joint {
     int fresh;             /* this cycle's feedback arrived */
     int ever;              /* any feedback arrived since open */
     int missing;           /* consecutive cycles without fresh feedback */
+    int position_age;      /* cycles since q was measured (carried forward by q̇ meanwhile) */
     /* emergencies */
     uint16_t emcy_code;    /* last EMCY code (0: none since reset) */
     int emcy_new;          /* an EMCY arrived this cycle */

@@ -109,6 +109,8 @@ static int handle_tpdo(rt_drive_bus *db, rt_co_master *m, const irb140_can_frame
             if (irb140_co_pdo_unpack(n->tpdo[k].entry, n->tpdo[k].count, f->data, f->len, v, &reason) != 0) {
                 db->count.frames_bad++;
                 db->last_decode_error = reason;
+            } else if (m->before_sync) {
+                db->count.frames_late++; /* the answer to an earlier SYNC: superseded, never used */
             } else {
                 if (n->tpdo_got[k]) db->count.frames_duplicate++;
                 n->tpdo_got[k] = 1;
@@ -270,6 +272,13 @@ static void check_silent(rt_drive_bus *db, rt_co_master *m, int64_t now)
     }
 }
 
+static int maps(const rt_pdo_map *p, uint16_t index)
+{
+    for (int k = 0; k < p->count; ++k)
+        if (p->entry[k].index == index) return 1;
+    return 0;
+}
+
 /* Heartbeat deadlines; then each joint's freshness as drive_bus.c counts it. */
 static int account(rt_drive_bus *db)
 {
@@ -287,11 +296,15 @@ static int account(rt_drive_bus *db)
         const rt_co_node *n = &m->node[i];
         rt_drive_bus_joint *j = &db->joint[i];
         int complete = 1;
-        for (int k = 0; k < n->tpdo_count; ++k)
-            if (n->tpdo_due[k] && !n->tpdo_got[k]) {
+        for (int k = 0; k < n->tpdo_count; ++k) {
+            if (!n->tpdo_due[k]) continue;
+            if (!n->tpdo_got[k]) {
                 complete = 0;
                 db->count.frames_lost++;
             }
+            /* a lost velocity TPDO leaves a fresh position as measured */
+            if (maps(&n->tpdo[k], IRB140_402_POSITION_ACTUAL)) j->position_age = n->tpdo_got[k] ? 0 : j->position_age + 1;
+        }
         j->fresh = complete;
         if (complete) {
             j->missing = 0;
@@ -313,6 +326,11 @@ int rt_co_bus_exchange(rt_drive_bus *db, int64_t deadline_ns, int64_t *io_ns)
     db->count.cycles++;
     db->comm_fault[0] = 0;
     for (int i = 0; i < db->dof; ++i) db->joint[i].emcy_new = 0;
+    /* A synchronous TPDO carries no SYNC counter: one queued before this SYNC went out answers
+       an earlier one, and taken now it would end the wait before the fresh one arrives. */
+    m->before_sync = 1;
+    drain(db);
+    m->before_sync = 0;
     for (int b = 0; b < m->cfg.bus_count; ++b) m->time_seen[b] = 0;
     mark_due(m);
     const int64_t t0 = rt_co_now_ns();

@@ -94,7 +94,7 @@ static void measured(const rt_executive *ex, double *q, double *qd)
         const rt_drive_bus_joint *j = &ex->bus->joint[i];
         q[i] = j->q;
         qd[i] = j->qd;
-        if (j->ever && j->missing > 0) q[i] += j->qd * ex->dt * (double)j->missing;
+        if (j->ever && j->position_age > 0) q[i] += j->qd * ex->dt * (double)j->position_age;
     }
 }
 

@@ -115,7 +115,7 @@ static void *loop_main(void *arg)
 static int open_bus(const rt_options *o, const setup *s, rt_drive_bus *bus)
 {
     static rt_co_master master;
-    if (o->bus_file) return rt_co_setup(o, s->model.dof, &master, bus);
+    if (!o->private_protocol) return rt_co_setup(o, s->model.dof, &master, bus);
     int rc = rt_drive_bus_open(bus, o->bus, &s->drives, o->lockstep, o->rate);
     if (rc) {
         fprintf(stderr, "irb140-rt: irb140_can_open(%s): %s%s%s\n", o->bus ? o->bus : "auto", irb140_strerror(rc),
@@ -142,7 +142,7 @@ static void print_banner(const rt_options *o, const setup *s, const rt_drive_bus
     const char *law = o->controller == IRB140_CTRL_CTC ? "CTC" : o->controller == IRB140_CTRL_PID ? "PID" : "PD+G";
     if (bus->canopen) {
         printf("irb140-rt: bus file %s (%d buses), CiA 402 %s, %s at %g Hz%s, program \"%s\" (%d segments, %.1f s)\n",
-               o->bus_file, bus->canopen->cfg.bus_count, irb140_bus_mode_name(bus->canopen->mode), law, o->rate,
+               o->bus_file ? o->bus_file : "(built in)", bus->canopen->cfg.bus_count, irb140_bus_mode_name(bus->canopen->mode), law, o->rate,
                o->lockstep ? " lockstep" : "", s->program.name, s->traj.count, s->traj.duration);
         fflush(stdout);
         return;
@@ -172,7 +172,7 @@ static int make_executive(const rt_options *o, setup *s, rt_drive_bus *bus, run 
     rt_exec_params_default(&p);
     p.rate_hz = o->rate;
     p.lockstep = o->lockstep;
-    if (o->bus_file) p.lockstep_timeout_us = (long)o->lockstep_guard_ms * 1000;
+    if (!o->private_protocol) p.lockstep_timeout_us = (long)o->lockstep_guard_ms * 1000;
     p.telemetry_every = o->telemetry_every;
     if (o->missing_limit > 0) p.missing_limit = o->missing_limit;
     if (rt_exec_init(&r->ex, &s->model, &s->traj, s->cfg, o->controller, &p, bus, &r->commands, &r->replies, &r->records)) {

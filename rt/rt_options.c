@@ -14,13 +14,16 @@ static const char rt_usage_text[] =
     "\n"
     "The control executive: SYNC -> six feedback frames -> controller -> six commands, every period.\n"
     "\n"
-    "  -b, --bus SPEC          vcan0, can0 or udp://GROUP:PORT (default: vcan0 if present, else the user-space bus);\n"
-    "                          with --bus-file: SPEC[,SPEC] replaces the file's buses\n"
-    "      --bus-file FILE     be the CiA 301/402 master of the network of FILE (irb140-bus/1,\n"
-    "                          models/irb140-bus.yaml) instead of the private drive protocol\n"
-    "      --mode MODE         with --bus-file: CST, CSP or CSV (default: the file's)\n"
-    "      --lockstep-guard MS with --bus-file --lockstep: longest wait for TIME on every bus (default 200)\n"
-    "      --verbose-boot      with --bus-file: print every SDO download of the boot\n"
+    "The executive is the CiA 301/402 master of a CANopen network: by default the arm's, built in\n"
+    "(models/irb140-bus.yaml: three classical CAN buses udp://239.255.40.1:47000, 47001, 47002).\n"
+    "\n"
+    "      --bus-file FILE     the network of FILE instead (irb140-bus/1, docs/can-protocol.md)\n"
+    "  -b, --bus SPEC[,SPEC]   replace the network's buses, in order: vcan0, can0 or udp://GROUP:PORT\n"
+    "      --mode MODE         CST, CSP or CSV (default: the network's)\n"
+    "      --lockstep-guard MS with --lockstep: longest wait for TIME on every bus (default 200)\n"
+    "      --verbose-boot      print every SDO download of the boot\n"
+    "      --private-protocol  the former private drive protocol instead (one CAN FD bus SPEC, default\n"
+    "                          vcan0 if present, else the user-space bus; torque only; being retired)\n"
     "  -m, --model FILE        controller's model file (default: the built-in IRB 140)\n"
     "      --payload FILE      payload file added to the controller's model (docs/model-file.md)\n"
     "  -d, --drives FILE       drive file for scaling (default: the ideal profile, torque = command)\n"
@@ -46,8 +49,9 @@ static const char rt_usage_text[] =
     "      --telemetry-every N publish the state channels every N-th cycle (default 1)\n"
     "      --missing-limit N   FAULT after N consecutive cycles without a drive's feedback (default 3)\n"
     "      --stats-hz HZ       rate of IRB140_LOOP_STATS windows (default 10)\n"
-    "      --bitrate N/D       CAN FD nominal/data bit rates in Mbit/s for the bus-load check (default 1/5)\n"
-    "      --ignore-busload    user-space bus only: run a rate the configured bit rates could not carry\n"
+    "      --bitrate N/D       --private-protocol: CAN FD nominal/data bit rates in Mbit/s for the\n"
+    "                          bus-load check (default 1/5; CANopen: the network file's)\n"
+    "      --ignore-busload    --private-protocol, user-space bus only: run a rate the bit rates could not carry\n"
     "      --user NAME         started as root: drop to NAME once the loop's real-time setup is done\n"
     "  -q, --quiet             no per-second lines\n"
     "  -h, --help\n"
@@ -55,11 +59,12 @@ static const char rt_usage_text[] =
     "Examples:\n"
     "  irb140-plant --lockstep & irb140-rt --lockstep --activate --start --exit-when-done\n"
     "  irb140-rt --controller pid --log run.lcm --activate          # then command it over LCM\n"
-    "  irb140-rt --bus udp://239.255.40.1:47001 --rate 500 --duration 10\n"
-    "  irb140-rt --bus-file models/irb140-bus.yaml --rate 500 --mode CSP --activate   # CiA 402 drives\n";
+    "  irb140-rt --bus vcan0,vcan1,vcan2 --mode CSP --activate   # the arm's network on kernel CAN\n"
+    "  irb140-rt --bus-file my-drives.yaml --rate 500 --duration 10 --verbose-boot\n";
 
 enum { O_WAITS = 256, O_PRIO, O_CPU, O_ACT, O_START, O_EXIT, O_TELE, O_MISSING, O_STATS, O_BITRATE,
-       O_IGNORE_BL, O_USER, O_CPU_LAT, O_WAKE_EARLY, O_BUS_FILE, O_MODE, O_GUARD, O_VBOOT, O_PAYLOAD };
+       O_IGNORE_BL, O_USER, O_CPU_LAT, O_WAKE_EARLY, O_BUS_FILE, O_MODE, O_GUARD, O_VBOOT, O_PAYLOAD,
+       O_PRIVATE };
 
 static const struct option long_options[] = {
     {"bus", required_argument, 0, 'b'},      {"model", required_argument, 0, 'm'},
@@ -78,6 +83,7 @@ static const struct option long_options[] = {
     {"wake-early", required_argument, 0, O_WAKE_EARLY}, {"bus-file", required_argument, 0, O_BUS_FILE},
     {"mode", required_argument, 0, O_MODE}, {"lockstep-guard", required_argument, 0, O_GUARD},
     {"verbose-boot", no_argument, 0, O_VBOOT}, {"payload", required_argument, 0, O_PAYLOAD},
+    {"private-protocol", no_argument, 0, O_PRIVATE},
     {"help", no_argument, 0, 'h'},           {0, 0, 0, 0}};
 
 static int parse_double(const char *opt, const char *text, double lo, double hi, double *out)
@@ -181,6 +187,7 @@ static int apply_plain_option(int c, const char *arg, rt_options *o)
     case O_BUS_FILE: o->bus_file = arg; break;
     case O_MODE: o->mode = arg; break;
     case O_VBOOT: o->verbose_boot = 1; break;
+    case O_PRIVATE: o->private_protocol = 1; break;
     case O_WAITS: o->waits = 1; break;
     case 'L': o->lockstep = 1; break;
     case O_ACT: o->activate = 1; break;
@@ -201,8 +208,9 @@ static int check_combination(rt_options *o)
                 o->wake_early_us, 1e6 / o->rate);
         return -1;
     }
-    if (!o->bus_file && o->mode) {
-        fprintf(stderr, "irb140-rt: --mode needs --bus-file (the private protocol commands torque only)\n");
+    if (o->private_protocol && (o->mode || o->bus_file)) {
+        fprintf(stderr, "irb140-rt: --private-protocol has no %s (it has no network file and commands torque only)\n",
+                o->mode ? "--mode" : "--bus-file");
         return -1;
     }
     if (o->cpu_latency == -2) o->cpu_latency = o->priority > 0 && !o->lockstep ? 0 : -1;

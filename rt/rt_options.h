@@ -9,7 +9,8 @@ typedef struct rt_options {
     const char *bus, *model, *payload, *drives, *profile, *program, *lcm, *log, *user;
     int controller, waits, priority, cpu, lockstep, activate, start, exit_when_done, telemetry_every, quiet;
     int missing_limit, ignore_busload, cpu_latency;
-    const char *bus_file, *mode;                   /* --bus-file: the CiA 301/402 master (canopen_setup.h) */
+    const char *bus_file, *mode;                   /* the CiA 301/402 master's network (canopen_setup.h); NULL: built in */
+    int private_protocol;                          /* --private-protocol: the former drive protocol, not CANopen */
     int lockstep_guard_ms, verbose_boot;
     double nominal_bitrate, data_bitrate;          /* bit/s */
     double omega, rate, duration, stats_hz, wake_early_us;

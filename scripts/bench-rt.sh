@@ -112,7 +112,7 @@ run_executive() { # rate out_file rss_file_plant rss_file_rt [extra irb140-rt op
   next_port
   local bus="udp://239.255.40.1:$port" lcm="udpm://239.255.76.67:$((7700 + port % 200))?ttl=0"
   # SYNC watchdog: 10 ms whatever the rate (a fixed number of periods would be 2.5 ms at 4 kHz)
-  /usr/bin/time -v -o "$3" "${plant_pin[@]}" chrt -f $((prio - 10)) "$plant" --bus "$bus" -m "$model" -d "$drives" \
+  /usr/bin/time -v -o "$3" "${plant_pin[@]}" chrt -f $((prio - 10)) "$plant" --private-protocol --bus "$bus" -m "$model" -d "$drives" \
     --rate "$1" --watchdog $(( $1 / 100 > 10 ? $1 / 100 : 10 )) --duration $((dur + 5)) >"$2.plant" 2>&1 &
   local pp=$!
   pids+=("$pp")
@@ -120,7 +120,7 @@ run_executive() { # rate out_file rss_file_plant rss_file_rt [extra irb140-rt op
   local prio_args=(--priority "$prio")
   [[ $chrt_ok = 1 ]] || prio_args=(--priority 0)
   # the user-space bus has no bit rate: rates a real CAN FD bus could not carry are allowed here
-  /usr/bin/time -v -o "$4" "$rt" --bus "$bus" --rate "$1" --start --duration "$dur" "${prio_args[@]}" \
+  /usr/bin/time -v -o "$4" "$rt" --private-protocol --bus "$bus" --rate "$1" --start --duration "$dur" "${prio_args[@]}" \
     --cpu "$cpu" --missing-limit 50 --ignore-busload -q --lcm "$lcm" "${@:5}" >"$2" 2>&1
   # /usr/bin/time ignores SIGINT: signal the plant itself (time's child, then taskset's/chrt's exec)
   local child

@@ -64,10 +64,10 @@ run() { # run NAME N PROGRAM [rt options...]: plant + executive on bus port PORT
     B="udp://239.255.40.1:$((PORT_BASE + n))"
     U="udpm://239.255.76.67:$((8100 + PORT_BASE - 47600 + n))?ttl=0"
     rm -f "$OUT/$name.lcm" "$OUT/$name.truth"
-    $PLANT --bus "$B" --lockstep -m models/irb140.yaml $D --truth "$OUT/$name.truth" > "$OUT/$name.plant.txt" 2>&1 &
+    $PLANT --private-protocol --bus "$B" --lockstep -m models/irb140.yaml $D --truth "$OUT/$name.truth" > "$OUT/$name.plant.txt" 2>&1 &
     PLANT_PID=$!
     status=0
-    $RT --bus "$B" --lockstep --start --exit-when-done --priority 0 --lcm "$U" --log "$OUT/$name.lcm" \
+    $RT --private-protocol --bus "$B" --lockstep --start --exit-when-done --priority 0 --lcm "$U" --log "$OUT/$name.lcm" \
         $D -q --program "$prog" "$@" > "$OUT/$name.rt.txt" 2>&1 || status=$?
     kill "$PLANT_PID" 2>/dev/null || true
     wait "$PLANT_PID" 2>/dev/null || true

@@ -1,15 +1,18 @@
 #!/usr/bin/env bash
-# The whole system with one command: the ODE plant and the control executive on the default
-# CAN bus (vcan0 when present, else the user-space bus), LCM telemetry with ttl=0, the thesis
-# test trajectory with CTC ω = 100; prints a table per move and the loop statistics, and
-# leaves an LCM log of the run. Ctrl-C stops both daemons cleanly.
+# The whole system with one command: the ODE plant's six CiA 402 drives and the control
+# executive as their CANopen master, on the arm's network (models/irb140-bus.yaml: three
+# user-space CAN buses, udp://239.255.40.1:47000-47002, python-can's udp_multicast format),
+# LCM telemetry with ttl=0, the thesis test trajectory with CTC ω = 100 in CST; prints the
+# boot, a table per move and the loop statistics, and leaves an LCM log of the run. Ctrl-C
+# stops both daemons cleanly.
 #
 # Usage: scripts/run-demo.sh [--controller ctc|pid|pdg] [--omega W] [--profile ideal|realistic]
-#                            [--program FILE] [--realtime] [--log FILE] [--build DIR]
+#                            [--mode CST|CSP|CSV] [--bus SPEC,SPEC,SPEC] [--program FILE]
+#                            [--realtime] [--log FILE] [--build DIR]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build="$here/build"
-controller=ctc omega=100 profile=ideal program="" realtime=0
+controller=ctc omega=100 profile=ideal program="" realtime=0 mode="" bus=""
 log="$here/build/runs/demo-$(date +%Y%m%d-%H%M%S).lcm"
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -17,10 +20,12 @@ while [[ $# -gt 0 ]]; do
     --omega) omega=$2; shift 2 ;;
     --profile) profile=$2; shift 2 ;;
     --program) program=$2; shift 2 ;;
+    --mode) mode=$2; shift 2 ;;
+    --bus) bus=$2; shift 2 ;;
     --realtime) realtime=1; shift ;;
     --log) log=$2; shift 2 ;;
     --build) build=$2; shift 2 ;;
-    -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "run-demo: unknown option '$1' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -30,9 +35,11 @@ plant_args=(-m "$here/models/irb140.yaml" -d "$here/models/irb140-drives.yaml" -
 rt_args=(--controller "$controller" --omega "$omega" --drives "$here/models/irb140-drives.yaml" --profile "$profile"
          --start --exit-when-done --log "$log" -q)
 [[ -n "$program" ]] && rt_args+=(--program "$program")
+[[ -n "$mode" ]] && rt_args+=(--mode "$mode")
+[[ -n "$bus" ]] && { plant_args+=(--bus "$bus"); rt_args+=(--bus "$bus"); }
 chrt_plant=()
 if [[ $realtime -eq 1 ]]; then
-  plant_args+=(--watchdog 100)
+  plant_args+=(--sync-timeout 100)
   rt_args+=(--missing-limit 10)
   chrt -f 70 true 2>/dev/null && chrt_plant=(chrt -f 70)
 else

@@ -10,7 +10,7 @@
 #   -w N       worst cycles to show (default 5)
 #   THREAD     the thread's name: irb140-loop (the executive's loop), cyclictest
 # Needs root (tracefs). Examples:
-#   scripts/trace-wakeup.sh irb140-loop 250 -- build/rt/irb140-rt --rate 4000 --cpu 1 --ignore-busload \
+#   scripts/trace-wakeup.sh irb140-loop 250 -- build/rt/irb140-rt --private-protocol --rate 4000 --cpu 1 --ignore-busload \
 #       --bus udp://239.255.40.1:47001 --start --duration 10 -q    # with irb140-plant on that bus
 #   scripts/trace-wakeup.sh cyclictest 250 -- cyclictest -m -q -p 80 -a 1 -t1 -i 250 -D 10s
 set -euo pipefail

@@ -122,7 +122,7 @@ static void start_plant(const char *plant, const char *bus, const char *model, c
     CHECK(g_plant >= 0, "fork: %s", strerror(errno));
     if (g_plant == 0) {
         const char *args[24 + MAX_PLANT_ARGS] = {
-            plant, "--bus", bus, "--model", model, "--drives", drives, "--profile", profile,
+            plant, "--private-protocol", "--bus", bus, "--model", model, "--drives", drives, "--profile", profile,
             "--truth", truth, "--watchdog", "20", "--q0", "0,-10,20,0,30,0", "--seed", "7",
             lockstep ? "--lockstep" : "--rate", lockstep ? "-v" : "1000"};
         int n = 19;

@@ -9,7 +9,8 @@
 # Usage: alloc_run.sh BUILD SOURCE BUS_PORT LCM_PORT
 set -u
 build=$1 source=$2
-bus="udp://239.255.40.1:$3"
+# the built-in CANopen network: its three buses as the groups 239.255.40.1-3 on one port
+bus="udp://239.255.40.1:$3,udp://239.255.40.2:$3,udp://239.255.40.3:$3"
 lcm="udpm://239.255.76.67:$4?ttl=0"
 "$build/plant_ode/irb140-plant" --bus "$bus" --lockstep -m "$source/models/irb140.yaml" \
   -d "$source/models/irb140-drives.yaml" --q0 10,-5,8,20,-15,30 >/dev/null 2>&1 &

@@ -5,7 +5,8 @@
 # Usage: commands.sh BUILD SOURCE BUS_PORT LCM_PORT
 set -u
 build=$1 source=$2
-bus="udp://239.255.40.1:$3"
+# the built-in CANopen network: its three buses as the groups 239.255.40.1-3 on one port
+bus="udp://239.255.40.1:$3,udp://239.255.40.2:$3,udp://239.255.40.3:$3"
 lcm="udpm://239.255.76.67:$4?ttl=0"
 work=$(mktemp -d)
 pids=()
@@ -26,7 +27,7 @@ expect_rejected() {  # expect_rejected "reason substring" args...
 chrt=()
 chrt -f 70 true 2>/dev/null && chrt=(chrt -f 70)
 "${chrt[@]}" "$build/plant_ode/irb140-plant" --bus "$bus" -m "$source/models/irb140.yaml" -d "$source/models/irb140-drives.yaml" \
-  --watchdog 500 >"$work/plant.log" 2>&1 &
+  --rate 500 --sync-timeout 500 >"$work/plant.log" 2>&1 &
 pids+=($!)
 sleep 0.3
 "$build/rt/irb140-rt" --bus "$bus" --lcm "$lcm" --priority 80 --missing-limit 50 -q --rate 500 \

@@ -49,7 +49,7 @@ start_plant() {
   local name=$1; shift
   local rt=("${chrt_plant[@]}")
   [[ " $* " == *" --lockstep "* ]] && rt=()
-  "${rt[@]}" "$build/plant_ode/irb140-plant" --bus "$bus" -m "$source/models/irb140.yaml" \
+  "${rt[@]}" "$build/plant_ode/irb140-plant" --private-protocol --bus "$bus" -m "$source/models/irb140.yaml" \
     -d "$source/models/irb140-drives.yaml" "$@" >"$work/$name.log" 2>&1 &
   plant_pid=$!
   pids+=("$plant_pid")
@@ -60,7 +60,7 @@ start_rt() {
   local b=$1; shift
   local prio=()
   [[ " $* " == *" --lockstep "* ]] && prio=(--priority 0)
-  "$build/rt/irb140-rt" --bus "$b" --lcm "$lcm" --log "$work/run.lcm" -q "${prio[@]}" "$@" >"$work/rt.log" 2>&1 &
+  "$build/rt/irb140-rt" --private-protocol --bus "$b" --lcm "$lcm" --log "$work/run.lcm" -q "${prio[@]}" "$@" >"$work/rt.log" 2>&1 &
   rt_pid=$!
   pids+=("$rt_pid")
 }

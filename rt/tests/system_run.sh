@@ -2,7 +2,9 @@
 # One whole-system run for ctest: the plant and the executive as separate processes on a
 # private user-space bus and LCM port; both are stopped on exit, also on failure.
 # Usage: system_run.sh BUILD SOURCE BUS_PORT[,PORT...] LCM_PORT MAX_ERROR_UM PLANT_ARGS -- RT_ARGS...
-# (several ports: one user-space bus each, the buses of a CANopen bus file, --bus-file)
+# The network is the built-in one (or --bus-file's) of three buses: one user-space bus per
+# port given, or with one port the groups 239.255.40.1-3 on it (a user-space bus is its
+# group:port, and each handle binds its group). With --private-protocol: one bus, the port.
 # Passes when the executive exits 0, the program completed, and the max TCP error <= MAX_ERROR_UM.
 set -u
 build=$1 source=$2 bus_ports=$3 lcm_port=$4 max_um=$5 plant_args=$6
@@ -10,7 +12,11 @@ shift 6
 [[ "${1:-}" == "--" ]] && shift
 bus=""
 IFS=, read -r -a ports <<<"$bus_ports"
-for p in "${ports[@]}"; do bus+="${bus:+,}udp://239.255.40.1:$p"; done
+if [[ ${#ports[@]} -eq 1 && "$plant_args" != *--private-protocol* ]]; then
+  bus="udp://239.255.40.1:${ports[0]},udp://239.255.40.2:${ports[0]},udp://239.255.40.3:${ports[0]}"
+else
+  for p in "${ports[@]}"; do bus+="${bus:+,}udp://239.255.40.1:$p"; done
+fi
 lcm="udpm://239.255.76.67:$lcm_port?ttl=0"
 work=$(mktemp -d)
 plant_pid=""

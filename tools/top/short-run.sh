@@ -9,7 +9,8 @@ shift 4
 log=""
 if [[ $# -gt 0 && "$1" != "--" ]]; then log=$1; shift; fi
 [[ "${1:-}" == "--" ]] && shift
-bus="udp://239.255.40.1:$bus_port"
+# the built-in CANopen network: its three buses as the groups 239.255.40.1-3 on one port
+bus="udp://239.255.40.1:$bus_port,udp://239.255.40.2:$bus_port,udp://239.255.40.3:$bus_port"
 url="udpm://239.255.76.67:$lcm_port?ttl=0"
 "$build/plant_ode/irb140-plant" --bus "$bus" --lockstep -m "$models/irb140.yaml" -d "$models/irb140-drives.yaml" &
 plant=$!

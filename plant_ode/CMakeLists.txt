@@ -36,6 +36,11 @@ if(IRB140_BUILD_TESTS)
   target_compile_definitions(test_plant_axis PRIVATE IRB140_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
   add_test(NAME test_plant_axis COMMAND test_plant_axis)
   set_tests_properties(test_plant_axis PROPERTIES TIMEOUT 300)
+  # --heartbeat-floor (the lockstep drives' least wall-clock master-heartbeat time) is refused
+  # outside 1016h's 16 bits, with the value named
+  add_test(NAME plant_bad_heartbeat_floor COMMAND irb140-plant --heartbeat-floor 70000)
+  set_tests_properties(plant_bad_heartbeat_floor PROPERTIES
+    PASS_REGULAR_EXPRESSION "--heartbeat-floor: '70000' is not 1..65535 ms")
 
   # A scripted fake controller drives the plant over the user-space bus; one port per test.
   add_executable(irb140-fake-controller tests/fake_controller.c)

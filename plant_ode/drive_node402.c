@@ -92,16 +92,17 @@ int plant402_drive_init(plant402 *n, int joint)
     irb140_co_od_add_hook(&d->node.od, &hook);
     const irb140_co_hook cycle = {COMM_CYCLE_PERIOD, COMM_CYCLE_PERIOD, cycle_check, NULL, d};
     irb140_co_od_add_hook(&d->node.od, &cycle);
-    if (n->lockstep) d->node.monitor_floor_ms = PLANT402_LOCKSTEP_MONITOR_MIN_MS;
+    if (n->lockstep) d->node.monitor_floor_ms = n->monitor_floor_ms;
     return 0;
 }
 
 int plant402_init(plant402 *n, plant_sim *sim, const irb140_bus_config *cfg, int lockstep, double period, int verbose,
-                  double sync_timeout_s)
+                  double sync_timeout_s, int monitor_floor_ms)
 {
     memset(n, 0, sizeof *n);
     n->sim = sim, n->cfg = *cfg, n->lockstep = lockstep, n->period = period, n->verbose = verbose;
     n->sync_timeout_us = (uint32_t)(sync_timeout_s * 1e6 + 0.5);
+    n->monitor_floor_ms = (uint16_t)monitor_floor_ms;
     n->dof = sim->model.dof;
     n->out = (irb140_co_node_out){n->frames, (int)(sizeof n->frames / sizeof n->frames[0]), 0, 0};
     for (int i = 0; i < n->dof; ++i)

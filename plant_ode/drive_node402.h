@@ -24,6 +24,7 @@
 #include "plant_sim.h"
 
 #define PLANT402_DEVICE_NAME "IRB 140 joint drive (CiA 402 servo, ODE plant twin)"
+/* lockstep: the least wall-clock time of the master-heartbeat consumer (default) */
 #define PLANT402_LOCKSTEP_MONITOR_MIN_MS 250
 
 typedef struct plant402_drive {
@@ -40,6 +41,7 @@ typedef struct plant402 {
     int lockstep, verbose, dof;
     double period;
     uint32_t sync_timeout_us;   /* the drives' SYNC consumer timeout (0: 1.5 periods) */
+    uint16_t monitor_floor_ms;  /* lockstep: least master-heartbeat consumer time, wall clock */
     irb140_can_bus *bus[IRB140_BUS_MAX];
     int synced[IRB140_BUS_MAX]; /* lockstep: this cycle's SYNC came on the bus */
     plant402_drive drive[IRB140_MAX_DOF];
@@ -49,9 +51,10 @@ typedef struct plant402 {
 } plant402;
 
 /* The drives of sim per cfg (not yet on a bus); sync_timeout_s: their SYNC consumer timeout
-   (0: CiA 301's 1.5 periods). Returns 0, or 1 after printing why. */
+   (0: CiA 301's 1.5 periods); monitor_floor_ms: in lockstep, the least wall-clock time of their
+   master-heartbeat consumer (1016h). Returns 0, or 1 after printing why. */
 int plant402_init(plant402 *n, plant_sim *sim, const irb140_bus_config *cfg, int lockstep, double period,
-                  int verbose, double sync_timeout_s);
+                  int verbose, double sync_timeout_s, int monitor_floor_ms);
 /* One node's dictionary alone (for the EDS): joint `joint` of sim. */
 int plant402_drive_init(plant402 *n, int joint);
 /* Open every bus of the file. Returns 0, or 1 after printing why. */

@@ -102,7 +102,8 @@ int plant_loop402_run(plant_loop *p, volatile sig_atomic_t *stop)
     irb140_bus_config cfg;
     if (load_bus_file(p, &cfg)) return 1;
     plant402 *n = &g_net;
-    if (plant402_init(n, &p->sim, &cfg, p->opt.lockstep, p->node.period, p->opt.verbose, p->opt.sync_timeout_ms * 1e-3) ||
+    if (plant402_init(n, &p->sim, &cfg, p->opt.lockstep, p->node.period, p->opt.verbose, p->opt.sync_timeout_ms * 1e-3,
+                      p->opt.heartbeat_floor_ms) ||
         plant402_open(n))
         return 1;
     for (int b = 0; b < cfg.bus_count; ++b)
@@ -125,7 +126,7 @@ int plant_loop402_export_eds(plant_loop *p, const char *path)
     irb140_bus_config cfg;
     if (load_bus_file(p, &cfg)) return 1;
     plant402 *n = &g_net;
-    if (plant402_init(n, &p->sim, &cfg, 0, p->node.period, 0, 0.0)) return 1;
+    if (plant402_init(n, &p->sim, &cfg, 0, p->node.period, 0, 0.0, 0)) return 1;
     /* fixed dates: the committed models/irb140-drive.eds equals a fresh export */
     const irb140_co_eds_file_info info = {.file_name = "irb140-drive.eds",
                                           .description = "IRB 140 joint drive: CiA 402 servo drive (CSP, CSV, CST)",

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "irb140/can/can.h"
+#include "drive_node402.h"
 #include "plant_options.h"
 #include "plant_sim.h"
 #include "truth_lcm.h"
@@ -27,6 +28,9 @@ static void usage(FILE *f)
             "      --export-eds FILE write the CiA 402 drive's EDS (CiA 306) and exit\n"
             "      --sync-timeout MS with --bus-file, real time: a drive without SYNC this long sends\n"
             "                        EMCY 0x8100 (default: CiA 301's 1.5 x 0x1006)\n"
+            "      --heartbeat-floor MS with --bus-file --lockstep: the drives time the master's heartbeat\n"
+            "                        on the wall clock, never shorter than MS (default %d; an emulated\n"
+            "                        machine, slower than real time, needs more)\n"
             "  -m, --model FILE      model file (default %s)\n"
             "  -d, --drives FILE     drive file (default %s)\n"
             "  -p, --profile NAME    drive profile: ideal or realistic (default ideal)\n"
@@ -46,7 +50,7 @@ static void usage(FILE *f)
             "  -B, --bench S         no bus: simulate S s in lockstep and print the real-time factor\n"
             "  -v, --verbose         more messages (repeat)\n"
             "  -h, --help\n",
-            IRB140_CAN_UDP_DEFAULT, PLANT_DEFAULT_MODEL, PLANT_DEFAULT_DRIVES);
+            IRB140_CAN_UDP_DEFAULT, PLANT402_LOCKSTEP_MONITOR_MIN_MS, PLANT_DEFAULT_MODEL, PLANT_DEFAULT_DRIVES);
 }
 
 /* Six comma-separated angles in degrees into q (rad). Returns 0 or -1. */
@@ -70,6 +74,7 @@ static void set_defaults(plant_options *o)
     o->drives = PLANT_DEFAULT_DRIVES;
     o->profile = "ideal";
     o->integrator = "richardson";
+    o->heartbeat_floor_ms = PLANT402_LOCKSTEP_MONITOR_MIN_MS;
     o->rate = 1000.0;
     o->inner_step = 0; /* by integrator and profile, in plant_loop_setup() */
     o->watchdog = 10;
@@ -108,6 +113,16 @@ static int take_option(plant_options *o, int c, char *arg)
     case 1000: o->bus_file = arg; break;
     case 1001: o->export_eds = arg; break;
     case 1002: o->sync_timeout_ms = atof(arg); break;
+    case 1003: {
+        char *end;
+        const long ms = strtol(arg, &end, 10);
+        o->heartbeat_floor_ms = end != arg && !*end && ms >= 1 && ms <= 65535 ? (int)ms : 0;
+        if (!o->heartbeat_floor_ms) {
+            fprintf(stderr, "irb140-plant: --heartbeat-floor: '%s' is not 1..65535 ms (1016h's 16 bits)\n", arg);
+            return 2;
+        }
+        break;
+    }
     case 'h': usage(stdout); exit(0);
     default: usage(stderr); return 2;
     }
@@ -141,7 +156,7 @@ int plant_options_parse(int argc, char **argv, plant_options *o)
         {"integrator", required_argument, 0, 'I'}, {"lcm", required_argument, 0, 'L'},
         {"truth-every", required_argument, 0, 'E'},
         {"bus-file", required_argument, 0, 1000}, {"export-eds", required_argument, 0, 1001},
-        {"sync-timeout", required_argument, 0, 1002},
+        {"sync-timeout", required_argument, 0, 1002}, {"heartbeat-floor", required_argument, 0, 1003},
         {"help", no_argument, 0, 'h'},          {0, 0, 0, 0}};
     set_defaults(o);
     int c;

@@ -11,6 +11,7 @@ typedef struct plant_options {
     const char *bus_file;   /* CANopen network (irb140-bus/1): CiA 402 drives; NULL: the drive protocol */
     const char *export_eds; /* write the CiA 402 drive's EDS here and exit */
     double sync_timeout_ms; /* CiA 402 drives: no SYNC this long is EMCY 0x8100; 0: 1.5 periods */
+    int heartbeat_floor_ms; /* CiA 402 drives, lockstep: least wall-clock master-heartbeat time */
     int truth_every;     /* LCM truth every N-th period */
     double rate;         /* Hz, control rate */
     double inner_step;   /* s, ODE step; 0: chosen by integrator and profile (plant_loop_setup) */

@@ -43,6 +43,7 @@ ALLOWED = {
         ["error: --rate 4000 Hz does not fit CAN FD 1/5 Mbit/s.*at most 10[0-9][0-9] Hz"], REFUSAL),
     r"rt_wake_early_bound": ([r"--wake-early 500 us is half the period \(1000 us\) or more"], REFUSAL),
     r"rt_bad_option": (["--omega: 'nan' is not a number"], REFUSAL),
+    r"plant_bad_heartbeat_floor": (["--heartbeat-floor: '70000' is not 1..65535 ms"], REFUSAL),
     r"ident\.bad-.*": (None, "the test's shell prints no-model-written-ok only when identify failed and wrote no "
                              "model; the expression ends with it"),
     r"ident\.payload-(0\.5|3|6)kg(-identified-arm)?": (None, "the test's shell prints payload-file-ok only after irb140-ident payload "

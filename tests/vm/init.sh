@@ -1,8 +1,10 @@
 #!/bin/sh
 # /init of the VM test's initramfs (tests/vm/run-vm-test.sh builds it): load the CAN modules,
-# create vcan0, run the SocketCAN unit test and the plant + executive over SocketCAN with
-# candump recording, print VMRESULT lines on the console (ttyS0), send the gzipped candump
-# log over the second serial port (ttyS1) and power off.
+# create vcan0 (CAN FD MTU 72, for the SocketCAN unit test), vcan1 and vcan2 (classical, MTU
+# 16), run the unit test, then the CiA 301/402 network of /models/irb140-bus.yaml over them
+# (its buses A, B, C on vcan0, vcan1, vcan2): irb140-plant's six drives and irb140-rt as master
+# in lockstep, candump recording all three; print VMRESULT lines on the console (ttyS0), send
+# the gzipped candump log over the second serial port (ttyS1) and power off.
 export PATH=/opt/bin:/bin:/sbin:/usr/bin:/usr/sbin
 export LD_LIBRARY_PATH=/lib/x86_64-linux-gnu:/usr/lib/x86_64-linux-gnu
 /bin/busybox --install -s
@@ -29,10 +31,15 @@ result "modules ok=$(echo $VM_MODULES | tr ' ' ',')"
 ip link set lo up
 ip link set lo multicast on
 ip route add 239.0.0.0/8 dev lo
-if ! /opt/bin/ip link add dev vcan0 type vcan || ! /opt/bin/ip link set vcan0 mtu 72 up; then
-  result "vcan0 fail"; finish
-fi
-result "vcan0 ok mtu=$(cat /sys/class/net/vcan0/mtu)"
+mtus=""
+for i in 0 1 2; do
+  mtu=16; [ $i -eq 0 ] && mtu=72
+  if ! /opt/bin/ip link add dev vcan$i type vcan || ! /opt/bin/ip link set vcan$i mtu $mtu up; then
+    result "vcan fail=vcan$i"; finish
+  fi
+  mtus="$mtus${mtus:+,}$(cat /sys/class/net/vcan$i/mtu)"
+done
+result "vcan ok mtu=$mtus"
 
 # The SocketCAN unit test: must pass all its (3) tests, none skipped (exit 77 = no vcan0).
 /opt/bin/test_can_socketcan >/tmp/unit.log 2>&1
@@ -44,22 +51,26 @@ else
   result "socketcan_test=FAIL rc=$unit_rc"
 fi
 
-# Plant and executive over SocketCAN in lockstep, candump recording everything.
+# The CANopen network over SocketCAN in lockstep, candump recording every CAN interface.
+bus=vcan0,vcan1,vcan2
 sysctl -qw net.core.rmem_max=33554432
 mkdir -p /tmp/cd
-(cd /tmp/cd && exec candump -l -r 33554432 vcan0) &
+(cd /tmp/cd && exec candump -l -r 33554432 any) &
 cd_pid=$!
 sleep 1
 read t0 _ < /proc/uptime
-/opt/bin/irb140-plant --bus vcan0 --lockstep -m /models/irb140.yaml -d /models/irb140-drives.yaml \
-  >/tmp/plant.log 2>&1 &
+# (the drives time the master's heartbeat on the wall clock: 20 cycles take some 170 ms in TCG,
+# with the host's load more than the default floor of 250 ms)
+/opt/bin/irb140-plant --bus-file /models/irb140-bus.yaml --bus $bus --lockstep --heartbeat-floor 5000 \
+  -m /models/irb140.yaml -d /models/irb140-drives.yaml >/tmp/plant.log 2>&1 &
 plant_pid=$!
 sleep 1
-/opt/bin/irb140-rt --bus vcan0 --lockstep --start --exit-when-done --priority 0 -q \
-  --lcm 'udpm://239.255.76.67:8200?ttl=0' $VM_RT_ARGS >/tmp/rt.log 2>&1
+/opt/bin/irb140-rt --bus-file /models/irb140-bus.yaml --bus $bus --lockstep --start --exit-when-done \
+  --priority 0 -q --lcm 'udpm://239.255.76.67:8200?ttl=0' $VM_RT_ARGS >/tmp/rt.log 2>&1
 rt_rc=$?
 read t1 _ < /proc/uptime
 kill -TERM $plant_pid; wait $plant_pid
+sleep 1
 kill -TERM $cd_pid; wait $cd_pid
 sed 's/^/rt: /' /tmp/rt.log
 sed 's/^/plant: /' /tmp/plant.log

@@ -1,19 +1,24 @@
 #!/usr/bin/env bash
 # The whole loop over real kernel SocketCAN (vcan) in a VM (docs/reliability.md).
 # Usage: run-vm-test.sh BUILD SOURCE [MOVES]
-#   MOVES: run the first MOVES moves of trajectories/thesis.yaml (default: all, 18 s simulated)
+#   MOVES: run the first MOVES moves of trajectories/thesis.yaml (default: all, 18 s simulated,
+#   3.5-4 min in the VM)
 # Debian's linux-image-amd64 is downloaded with apt-get download and unpacked (not installed)
 # into BUILD/vm-cache (reused); an initramfs with busybox, ip, can-utils, the project's
-# binaries and their shared libraries boots in qemu-system-x86_64 -accel tcg. Inside: the CAN
-# modules, vcan0, test_can_socketcan, then irb140-plant + irb140-rt over vcan0 in lockstep with
-# candump -l. On the host: the VMRESULT lines are checked and every candump frame is decoded
-# with tools/dbc/irb140.dbc (tests/vm/check_candump.py, cantools from BUILD/venv).
+# binaries and their shared libraries boots in qemu-system-x86_64 -accel tcg. Inside
+# (tests/vm/init.sh): the CAN modules, vcan0-2, test_can_socketcan, then the CiA 301/402
+# network of models/irb140-bus.yaml (buses A, B, C on vcan0, vcan1, vcan2): irb140-plant's six
+# drives and irb140-rt --bus-file as master, in lockstep, with candump -l on all three. On the
+# host: the VMRESULT lines are checked, and the candump log against the bus file and the DBC
+# irb140-dbc-gen makes of it (tests/vm/check_candump.py, cantools and PyYAML from BUILD/venv):
+# boot (NMT, boot-ups, SDOs with the file's values), SYNCs, PDOs, heartbeats, no EMCY.
 # Exit 0: PASS; 77: skipped (no qemu, or no kernel package to be had); anything else: FAIL.
+# VM_TIMEOUT (default 600 s) and VM_MAX_UM (3.3, the CST lockstep bound) override the limits.
 set -u
 build=$(cd "${1:?usage: run-vm-test.sh BUILD SOURCE [MOVES]}" && pwd)
 source=$(cd "${2:?usage: run-vm-test.sh BUILD SOURCE [MOVES]}" && pwd)
 moves=${3:-all}
-max_um=${VM_MAX_UM:-20}
+max_um=${VM_MAX_UM:-3.3}
 vm_timeout=${VM_TIMEOUT:-600}
 here="$source/tests/vm"
 
@@ -28,7 +33,7 @@ done
 ip_bin=$(PATH=/usr/sbin:/sbin:$PATH command -v ip)
 busybox_bin=$(command -v busybox)
 ! ldd "$busybox_bin" >/dev/null 2>&1 || fail "$busybox_bin is not static (install busybox-static)"
-for b in plant_ode/irb140-plant rt/irb140-rt tests/test_can_socketcan; do
+for b in plant_ode/irb140-plant rt/irb140-rt tests/test_can_socketcan tools/dbc/irb140-dbc-gen; do
   [[ -x "$build/$b" ]] || fail "$build/$b not built"
 done
 
@@ -80,7 +85,7 @@ for b in "$build/plant_ode/irb140-plant" "$build/rt/irb140-rt" "$build/tests/tes
   "$ip_bin" "$(command -v candump)" "$(command -v cansend)"; do
   add_bin "$b"
 done
-cp "$source/models/irb140.yaml" "$source/models/irb140-drives.yaml" "$root/models/"
+cp "$source/models/irb140.yaml" "$source/models/irb140-drives.yaml" "$source/models/irb140-bus.yaml" "$root/models/"
 
 # Modules: vcan and can-raw with what they depend on (modinfo), dependencies first.
 declare -A modfile=()
@@ -126,8 +131,12 @@ CONF
 echo "kernel $kver, modules ${order[*]}, initramfs $(( $(stat -c %s "$work/initrd.gz") / 1024 )) KiB, program: ${moves} moves"
 
 # --- boot ---
+# -cpu max: the host's FMA and AVX2 (TCG has them since QEMU 7.2), so that glibc's libm takes
+# the same variants as on the host and the run's figures are the native ones to the digit
+# (qemu64's CPU without FMA gives 2.758 um instead of 2.769, as the host does with
+# GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA,-AVX2,...).
 start=$(date +%s.%N)
-timeout "$vm_timeout" "$qemu" -accel tcg -m 1024 -smp 1 -nographic -no-reboot -nodefaults \
+timeout "$vm_timeout" "$qemu" -accel tcg -cpu max -m 1024 -smp 1 -nographic -no-reboot -nodefaults \
   -kernel "$vmlinuz" -initrd "$work/initrd.gz" -append 'console=ttyS0 quiet panic=-1' \
   -serial "file:$work/console.log" -serial "file:$work/candump.log.gz" -monitor none </dev/null \
   >"$work/qemu.out" 2>&1
@@ -147,7 +156,7 @@ res() { sed -n "s/^VMRESULT $1 //p" "$work/console.txt" | tail -n 1; }
 kv() { tr ' ' '\n' <<<"$1" | sed -n "s/^$2=//p"; }
 grep -q '^VMRESULT done' "$work/console.txt" || fail "the VM did not finish its script"
 grep -q '^VMRESULT modules ok=' "$work/console.txt" || fail "the CAN modules did not load"
-grep -q '^VMRESULT vcan0 ok mtu=72' "$work/console.txt" || fail "vcan0 not created with mtu 72"
+grep -q '^VMRESULT vcan ok mtu=72,16,16$' "$work/console.txt" || fail "vcan0-2 not created with mtu 72, 16, 16"
 grep -q '^VMRESULT socketcan_test=PASS' "$work/console.txt" || fail "test_can_socketcan did not pass in the VM"
 run=$(res run)
 [[ -n "$run" ]] || fail "no run result"
@@ -167,7 +176,10 @@ cd_res=$(res candump)
 gzip -dc "$work/candump.log.gz" >"$work/candump.log" || fail "cannot unpack the candump log"
 
 "$source/scripts/setup-venv.sh" "$build/venv" || fail "cannot set up the venv (cantools)"
-"$build/venv/bin/python" "$here/check_candump.py" --dbc "$source/tools/dbc/irb140.dbc" \
-  --cycles "$cycles" "$work/candump.log" || fail "the candump log does not check out with the DBC"
+"$build/tools/dbc/irb140-dbc-gen" "$source/models/irb140-bus.yaml" >"$work/irb140-bus.dbc" \
+  || fail "irb140-dbc-gen could not make the DBC of models/irb140-bus.yaml"
+"$build/venv/bin/python" "$here/check_candump.py" --dbc "$work/irb140-bus.dbc" \
+  --bus-file "$source/models/irb140-bus.yaml" --bus vcan0,vcan1,vcan2 --lockstep \
+  --cycles "$cycles" "$work/candump.log" || fail "the candump log does not check out with the bus file and its DBC"
 echo "VM: boot ${boot} s to /init, run ${secs} s for ${cycles} lockstep cycles ($(awk -v c="$cycles" -v s="$secs" 'BEGIN { printf "%.0f", c / s }') cycles/s), VM total ${wall} s"
-echo "PASS: SocketCAN unit test passed in the VM, executive rc 0 without FAULT, max TCP error $err um <= $max_um um, candump frames decode with the DBC"
+echo "PASS: SocketCAN unit test passed in the VM, CANopen master rc 0 without FAULT, max TCP error $err um <= $max_um um, candump of vcan0-2 checks out with the bus file and its DBC"

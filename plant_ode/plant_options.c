@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "irb140/can/can.h"
+#include "drive_node402.h"
 #include "plant_options.h"
 #include "plant_sim.h"
 #include "truth_lcm.h"
@@ -27,6 +28,9 @@ static void usage(FILE *f)
             "      --export-eds FILE write the CiA 402 drive's EDS (CiA 306) and exit\n"
             "      --sync-timeout MS real time: a drive without SYNC this long sends EMCY 0x8100\n"
             "                        (default: CiA 301's 1.5 x 0x1006)\n"
+            "      --heartbeat-floor MS lockstep: the drives time the master's heartbeat on the wall\n"
+            "                        clock, never shorter than MS (default %d; an emulated machine,\n"
+            "                        slower than real time, needs more)\n"
             "      --private-protocol the former private drive protocol instead (one CAN FD bus SPEC,\n"
             "                        default vcan0 if present, else %s; being retired)\n"
             "  -m, --model FILE      model file (default %s)\n"
@@ -48,7 +52,7 @@ static void usage(FILE *f)
             "  -B, --bench S         no bus: simulate S s in lockstep and print the real-time factor\n"
             "  -v, --verbose         more messages (repeat)\n"
             "  -h, --help\n",
-            IRB140_CAN_UDP_DEFAULT, PLANT_DEFAULT_MODEL, PLANT_DEFAULT_DRIVES);
+            PLANT402_LOCKSTEP_MONITOR_MIN_MS, IRB140_CAN_UDP_DEFAULT, PLANT_DEFAULT_MODEL, PLANT_DEFAULT_DRIVES);
 }
 
 /* Six comma-separated angles in degrees into q (rad). Returns 0 or -1. */
@@ -72,6 +76,7 @@ static void set_defaults(plant_options *o)
     o->drives = PLANT_DEFAULT_DRIVES;
     o->profile = "ideal";
     o->integrator = "richardson";
+    o->heartbeat_floor_ms = PLANT402_LOCKSTEP_MONITOR_MIN_MS;
     o->rate = 1000.0;
     o->inner_step = 0; /* by integrator and profile, in plant_loop_setup() */
     o->watchdog = 10;
@@ -106,7 +111,17 @@ static int take_option(plant_options *o, int c, char *arg)
     case 1000: o->bus_file = arg; break;
     case 1001: o->export_eds = arg; break;
     case 1002: o->sync_timeout_ms = atof(arg); break;
-    case 1003: o->private_protocol = 1; break;
+    case 1003: {
+        char *end;
+        const long ms = strtol(arg, &end, 10);
+        o->heartbeat_floor_ms = end != arg && !*end && ms >= 1 && ms <= 65535 ? (int)ms : 0;
+        if (!o->heartbeat_floor_ms) {
+            fprintf(stderr, "irb140-plant: --heartbeat-floor: '%s' is not 1..65535 ms (1016h's 16 bits)\n", arg);
+            return 2;
+        }
+        break;
+    }
+    case 1004: o->private_protocol = 1; break;
     case 'h': usage(stdout); exit(0);
     default: usage(stderr); return 2;
     }
@@ -145,7 +160,7 @@ int plant_options_parse(int argc, char **argv, plant_options *o)
         {"integrator", required_argument, 0, 'I'}, {"lcm", required_argument, 0, 'L'},
         {"truth-every", required_argument, 0, 'E'},
         {"bus-file", required_argument, 0, 1000}, {"export-eds", required_argument, 0, 1001},
-        {"sync-timeout", required_argument, 0, 1002}, {"private-protocol", no_argument, 0, 1003},
+        {"sync-timeout", required_argument, 0, 1002}, {"heartbeat-floor", required_argument, 0, 1003}, {"private-protocol", no_argument, 0, 1004},
         {"help", no_argument, 0, 'h'},          {0, 0, 0, 0}};
     set_defaults(o);
     int c;

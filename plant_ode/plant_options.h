@@ -12,6 +12,7 @@ typedef struct plant_options {
     int private_protocol;   /* --private-protocol: the former drive protocol instead of CANopen */
     const char *export_eds; /* write the CiA 402 drive's EDS here and exit */
     double sync_timeout_ms; /* CiA 402 drives: no SYNC this long is EMCY 0x8100; 0: 1.5 periods */
+    int heartbeat_floor_ms; /* CiA 402 drives, lockstep: least wall-clock master-heartbeat time */
     int truth_every;     /* LCM truth every N-th period */
     double rate;         /* Hz, control rate */
     double inner_step;   /* s, ODE step; 0: chosen by integrator and profile (plant_loop_setup) */

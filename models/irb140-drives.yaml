@@ -64,3 +64,33 @@ profiles:
          coulomb_velocity: 0.005, current_limit: 1.0, current_time_constant: 1.5e-4,
          encoder_counts: 131072, current_lsb: 0.001, current_noise: 0.003,
          rated_torque: 0.1, position_gain: 437.3, velocity_gain: 35.69, velocity_integral_time: 0.002287}
+  # The realistic drives with their loops tuned 4x softer (position and velocity gains / 4,
+  # velocity integral time x 4), as a conservatively tuned drive is: their stiffness no longer
+  # hides what the torque feed-forward leaves out (docs/results.md, "Drive loops in CSP").
+  realistic-soft:
+    description: the realistic drives, loops 4x softer
+    joints:
+      - {gear_ratio: 118, torque_constant: 0.43, rotor_inertia: 1.2e-4, viscous: 6.0, coulomb: 9.0,
+         coulomb_velocity: 0.005, current_limit: 5.5, current_time_constant: 2.0e-4,
+         encoder_counts: 131072, current_lsb: 0.005, current_noise: 0.010,
+         rated_torque: 1, position_gain: 36.55, velocity_gain: 1404.25, velocity_integral_time: 0.027364}
+      - {gear_ratio: 118, torque_constant: 0.43, rotor_inertia: 1.2e-4, viscous: 6.0, coulomb: 10.0,
+         coulomb_velocity: 0.005, current_limit: 5.5, current_time_constant: 2.0e-4,
+         encoder_counts: 131072, current_lsb: 0.005, current_noise: 0.010,
+         rated_torque: 1, position_gain: 74.3, velocity_gain: 2034.5, velocity_integral_time: 0.01346}
+      - {gear_ratio: 110, torque_constant: 0.32, rotor_inertia: 6.0e-5, viscous: 3.5, coulomb: 6.0,
+         coulomb_velocity: 0.005, current_limit: 7.0, current_time_constant: 2.0e-4,
+         encoder_counts: 131072, current_lsb: 0.005, current_noise: 0.010,
+         rated_torque: 1, position_gain: 88.725, velocity_gain: 481, velocity_integral_time: 0.011272}
+      - {gear_ratio: 80, torque_constant: 0.12, rotor_inertia: 1.2e-5, viscous: 0.40, coulomb: 0.50,
+         coulomb_velocity: 0.005, current_limit: 1.5, current_time_constant: 1.5e-4,
+         encoder_counts: 131072, current_lsb: 0.001, current_noise: 0.003,
+         rated_torque: 0.1, position_gain: 108.55, velocity_gain: 36.4, velocity_integral_time: 0.009212}
+      - {gear_ratio: 81, torque_constant: 0.12, rotor_inertia: 1.2e-5, viscous: 0.40, coulomb: 0.50,
+         coulomb_velocity: 0.005, current_limit: 1.5, current_time_constant: 1.5e-4,
+         encoder_counts: 131072, current_lsb: 0.001, current_noise: 0.003,
+         rated_torque: 0.1, position_gain: 109.175, velocity_gain: 36.075, velocity_integral_time: 0.00916}
+      - {gear_ratio: 50, torque_constant: 0.12, rotor_inertia: 8.0e-6, viscous: 0.15, coulomb: 0.25,
+         coulomb_velocity: 0.005, current_limit: 1.0, current_time_constant: 1.5e-4,
+         encoder_counts: 131072, current_lsb: 0.001, current_noise: 0.003,
+         rated_torque: 0.1, position_gain: 109.325, velocity_gain: 8.9225, velocity_integral_time: 0.009148}

@@ -3,7 +3,8 @@ if(COMMAND irb140_label_tests)
 endif()
 # The real-time control executive irb140-rt (docs/executive.md).
 add_library(irb140_rt_core STATIC lifecycle.c timing_stats.c rt_setup.c drive_bus.c executive.c rt_loop.c
-            rt_summary.c pdo_map.c canopen_master.c canopen_config.c drive_bus_canopen.c canopen_setup.c)
+            rt_summary.c pdo_map.c canopen_master.c canopen_config.c drive_bus_canopen.c canopen_setup.c
+            exec_feedforward.c)
 target_include_directories(irb140_rt_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(irb140_rt_core PUBLIC irb140 Threads::Threads m)
 

@@ -4,6 +4,7 @@
 #include <string.h>
 #include <time.h>
 #include "executive.h"
+#include "exec_feedforward.h"
 
 void rt_exec_params_default(rt_exec_params *p)
 {
@@ -277,6 +278,7 @@ void rt_exec_apply_command(rt_executive *ex, const rt_exec_command *cmd)
         hold_here(ex);
         ex->enabling = 1;
         irb140_controller_init(&ex->cfg[ex->controller], &ex->cst, ex->model, &ex->data, q, qd, &ex->hold);
+        irb140_feedforward_reset(&ex->ffst);
         reply(ex, cmd, 1, NULL);
         return;
     case RT_EXEC_CMD_DEACTIVATE:
@@ -511,13 +513,15 @@ static void reference_or_fault(rt_executive *ex)
 static void control_or_fault(rt_executive *ex)
 {
     const int n = ex->model->dof;
-    int rc = irb140_controller_step(&ex->cfg[ex->controller], &ex->cst, ex->model, &ex->data, ex->q, ex->qd,
-                                    &ex->ref, ex->dt, ex->tau);
+    int rc = ex->p.feedforward ? rt_exec_feedforward(ex)
+                               : irb140_controller_step(&ex->cfg[ex->controller], &ex->cst, ex->model, &ex->data,
+                                                        ex->q, ex->qd, &ex->ref, ex->dt, ex->tau);
     for (int i = 0; i < n && rc == 0; ++i)
         if (!isfinite(ex->tau[i])) rc = IRB140_E_NONFINITE;
     if (rc) {
         char why[160];
-        snprintf(why, sizeof why, "controller step failed: %s", irb140_strerror(rc));
+        snprintf(why, sizeof why, "%s step failed: %s", ex->p.feedforward ? "feed-forward" : "controller",
+                 irb140_strerror(rc));
         enter_fault(ex, why);
     }
 }
@@ -607,7 +611,7 @@ static void record_joints(rt_executive *ex)
         r->q_des[i] = ex->ref.q[i];
         r->qd_des[i] = ex->ref.qd[i];
         r->qdd_des[i] = ex->ref.qdd[i];
-        r->tau_raw[i] = ex->cst.tau_cmd[i];
+        r->tau_raw[i] = ex->p.feedforward ? ex->tau[i] : ex->cst.tau_cmd[i];
         r->tau_cmd[i] = ex->tau[i];
     }
 }

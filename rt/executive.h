@@ -17,6 +17,7 @@
 #include <stdint.h>
 #include "irb140/irb140.h"
 #include "irb140/control/controller.h"
+#include "irb140/control/feedforward.h"
 #include "irb140/trajectory/trajectory.h"
 #include "irb140/sim/run_account.h"
 #include "drive_bus.h"
@@ -38,6 +39,9 @@ typedef struct rt_exec_params {
     double move_accel;          /*   a_max = this·qdd_max                                 */
     double move_jerk;           /*   j_max = this·a_max (1/s)                             */
     int telemetry_every;        /* publish state channels every n-th cycle (1: all)       */
+    int feedforward;            /* CSP/CSV: the torque offset is the model's feed-forward
+                                   (exec_feedforward.c), not the law's torque             */
+    irb140_feedforward_config ff; /*   its terms and each drive's current-loop lag        */
 } rt_exec_params;
 
 void rt_exec_params_default(rt_exec_params *p);
@@ -151,6 +155,8 @@ typedef struct rt_executive {
     int64_t om_cycles;                 /* cycles since it was planned (skipped ones included) */
     irb140_online_move om;
     double mts_duration;               /* s, the last move to the start */
+
+    irb140_feedforward_state ffst;     /* CSP/CSV feed-forward: the last τ_id (its lag lead) */
 
     /* outputs */
     double tau[IRB140_MAX_DOF];

@@ -139,7 +139,10 @@ static int open_bus(const rt_options *o, const setup *s, rt_drive_bus *bus)
 
 static void print_banner(const rt_options *o, const setup *s, const rt_drive_bus *bus)
 {
-    const char *law = o->controller == IRB140_CTRL_CTC ? "CTC" : o->controller == IRB140_CTRL_PID ? "PID" : "PD+G";
+    char law[80];
+    snprintf(law, sizeof law, "%s", o->controller == IRB140_CTRL_CTC ? "CTC" : o->controller == IRB140_CTRL_PID ? "PID" : "PD+G");
+    if (o->feedforward || (bus->canopen && bus->canopen->mode == IRB140_BUS_CSP && !o->controller_given))
+        snprintf(law, sizeof law, "drive loops + model feed-forward (%s)", o->feedforward ? o->feedforward : "all");
     if (bus->canopen) {
         printf("irb140-rt: bus file %s (%d buses), CiA 402 %s, %s at %g Hz%s, program \"%s\" (%d segments, %.1f s)\n",
                o->bus_file ? o->bus_file : "(built in)", bus->canopen->cfg.bus_count, irb140_bus_mode_name(bus->canopen->mode), law, o->rate,
@@ -163,6 +166,24 @@ typedef struct run {
     rt_exec_reply reply_storage[COMMANDS];
 } run;
 
+/* CSP and CSV: the drives close the loops. In CSP, unless a law is asked for, the torque offset
+   is the model's feed-forward, led by each drive's current-loop lag (the drive file's T_c). CSV
+   keeps the law's torque unless --feedforward asks (no position loop would be left: the drives'
+   velocity loop alone lets the position drift, docs/results.md). */
+static int feedforward_params(const rt_options *o, const setup *s, const rt_drive_bus *bus, rt_exec_params *p)
+{
+    const int own_loops = bus->canopen && bus->canopen->mode != IRB140_BUS_CST;
+    if (o->feedforward && !own_loops) {
+        fprintf(stderr, "irb140-rt: --feedforward needs --mode CSP or CSV (in CST the law's torque is the command)\n");
+        return -1;
+    }
+    irb140_feedforward_config_default(&p->ff, &s->model);
+    if (o->feedforward) irb140_feedforward_terms_parse(o->feedforward, &p->ff.terms); /* checked with the options */
+    for (int i = 0; i < s->model.dof; ++i) p->ff.lag[i] = s->drives.joint[i].current_time_constant;
+    p->feedforward = o->feedforward || (own_loops && bus->canopen->mode == IRB140_BUS_CSP && !o->controller_given);
+    return 0;
+}
+
 static int make_executive(const rt_options *o, setup *s, rt_drive_bus *bus, run *r)
 {
     rt_spsc_ring_init(&r->records, r->record_storage, sizeof(rt_exec_record), RECORDS);
@@ -175,6 +196,7 @@ static int make_executive(const rt_options *o, setup *s, rt_drive_bus *bus, run 
     if (!o->private_protocol) p.lockstep_timeout_us = (long)o->lockstep_guard_ms * 1000;
     p.telemetry_every = o->telemetry_every;
     if (o->missing_limit > 0) p.missing_limit = o->missing_limit;
+    if (feedforward_params(o, s, bus, &p)) return -1;
     if (rt_exec_init(&r->ex, &s->model, &s->traj, s->cfg, o->controller, &p, bus, &r->commands, &r->replies, &r->records)) {
         fprintf(stderr, "irb140-rt: executive setup failed\n");
         return -1;

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "irb140/control/controller.h"
+#include "irb140/control/feedforward.h"
 #include "rt_options.h"
 
 static const char rt_usage_text[] =
@@ -20,6 +21,9 @@ static const char rt_usage_text[] =
     "      --bus-file FILE     the network of FILE instead (irb140-bus/1, docs/can-protocol.md)\n"
     "  -b, --bus SPEC[,SPEC]   replace the network's buses, in order: vcan0, can0 or udp://GROUP:PORT\n"
     "      --mode MODE         CST, CSP or CSV (default: the network's)\n"
+    "      --feedforward TERMS CSP (default all), CSV: the drives close the loops, the torque offset\n"
+    "                          60B2h is the model's feed-forward: all, none, or rigid,friction,lag\n"
+    "                          (irb140/control/feedforward.h); CSP with --controller: the law's torque\n"
     "      --lockstep-guard MS with --lockstep: longest wait for TIME on every bus (default 200)\n"
     "      --verbose-boot      print every SDO download of the boot\n"
     "      --private-protocol  the former private drive protocol instead (one CAN FD bus SPEC, default\n"
@@ -64,7 +68,7 @@ static const char rt_usage_text[] =
 
 enum { O_WAITS = 256, O_PRIO, O_CPU, O_ACT, O_START, O_EXIT, O_TELE, O_MISSING, O_STATS, O_BITRATE,
        O_IGNORE_BL, O_USER, O_CPU_LAT, O_WAKE_EARLY, O_BUS_FILE, O_MODE, O_GUARD, O_VBOOT, O_PAYLOAD,
-       O_PRIVATE };
+       O_PRIVATE, O_FEEDFORWARD };
 
 static const struct option long_options[] = {
     {"bus", required_argument, 0, 'b'},      {"model", required_argument, 0, 'm'},
@@ -83,7 +87,7 @@ static const struct option long_options[] = {
     {"wake-early", required_argument, 0, O_WAKE_EARLY}, {"bus-file", required_argument, 0, O_BUS_FILE},
     {"mode", required_argument, 0, O_MODE}, {"lockstep-guard", required_argument, 0, O_GUARD},
     {"verbose-boot", no_argument, 0, O_VBOOT}, {"payload", required_argument, 0, O_PAYLOAD},
-    {"private-protocol", no_argument, 0, O_PRIVATE},
+    {"private-protocol", no_argument, 0, O_PRIVATE}, {"feedforward", required_argument, 0, O_FEEDFORWARD},
     {"help", no_argument, 0, 'h'},           {0, 0, 0, 0}};
 
 static int parse_double(const char *opt, const char *text, double lo, double hi, double *out)
@@ -166,7 +170,7 @@ static int apply_numeric_option(int c, const char *arg, rt_options *o)
     case O_CPU_LAT: return parse_int("--cpu-latency", arg, -1, 1e6, &o->cpu_latency);
     case O_GUARD: return parse_int("--lockstep-guard", arg, 1, 600000, &o->lockstep_guard_ms);
     case O_BITRATE: return parse_bitrate(arg, o);
-    case 'c': return parse_controller(arg, &o->controller);
+    case 'c': o->controller_given = 1; return parse_controller(arg, &o->controller);
     default: return 1;
     }
 }
@@ -188,6 +192,7 @@ static int apply_plain_option(int c, const char *arg, rt_options *o)
     case O_MODE: o->mode = arg; break;
     case O_VBOOT: o->verbose_boot = 1; break;
     case O_PRIVATE: o->private_protocol = 1; break;
+    case O_FEEDFORWARD: o->feedforward = arg; break;
     case O_WAITS: o->waits = 1; break;
     case 'L': o->lockstep = 1; break;
     case O_ACT: o->activate = 1; break;
@@ -211,6 +216,16 @@ static int check_combination(rt_options *o)
     if (o->private_protocol && (o->mode || o->bus_file)) {
         fprintf(stderr, "irb140-rt: --private-protocol has no %s (it has no network file and commands torque only)\n",
                 o->mode ? "--mode" : "--bus-file");
+        return -1;
+    }
+    unsigned terms;
+    if (o->feedforward && irb140_feedforward_terms_parse(o->feedforward, &terms)) {
+        fprintf(stderr, "irb140-rt: --feedforward: '%s' is not all, none, or a list of rigid, friction, lag\n",
+                o->feedforward);
+        return -1;
+    }
+    if (o->feedforward && o->controller_given) {
+        fprintf(stderr, "irb140-rt: --feedforward and --controller: the torque offset is one or the other\n");
         return -1;
     }
     if (o->cpu_latency == -2) o->cpu_latency = o->priority > 0 && !o->lockstep ? 0 : -1;

@@ -10,7 +10,9 @@ typedef struct rt_options {
     int controller, waits, priority, cpu, lockstep, activate, start, exit_when_done, telemetry_every, quiet;
     int missing_limit, ignore_busload, cpu_latency;
     const char *bus_file, *mode;                   /* the CiA 301/402 master's network (canopen_setup.h); NULL: built in */
-    int private_protocol;                          /* --private-protocol: the former drive protocol, not CANopen */
+    int private_protocol;
+    int controller_given;                          /* --controller was on the command line */
+    const char *feedforward;                       /* --feedforward TERMS (CSP, CSV)       */                          /* --private-protocol: the former drive protocol, not CANopen */
     int lockstep_guard_ms, verbose_boot;
     double nominal_bitrate, data_bitrate;          /* bit/s */
     double omega, rate, duration, stats_hz, wake_early_us;

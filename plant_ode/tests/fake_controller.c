@@ -125,7 +125,7 @@ static void start_plant(const char *plant, const char *bus, const char *model, c
             plant, "--private-protocol", "--bus", bus, "--model", model, "--drives", drives, "--profile", profile,
             "--truth", truth, "--watchdog", "20", "--q0", "0,-10,20,0,30,0", "--seed", "7",
             lockstep ? "--lockstep" : "--rate", lockstep ? "-v" : "1000"};
-        int n = 19;
+        int n = 20;
         for (int i = 0; i < g_n_plant_args; ++i) args[n++] = g_plant_args[i];
         args[n] = NULL;
         execv(plant, (char *const *)args);

@@ -186,5 +186,28 @@ if(IRB140_BUILD_TESTS)
     add_test(NAME ident.e2e-daemons
              COMMAND ${PROJECT_SOURCE_DIR}/scripts/identify.sh --short --port-base 47650 ${PROJECT_BINARY_DIR} ${_w}/e2e)
     set_tests_properties(ident.e2e-daemons PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+    # CSP on the realistic plant (docs/results.md, "Drive loops in CSP"): the drives' own 8 kHz
+    # loops, the executive's torque offset the model's feed-forward (irb140/control/feedforward.h)
+    # with the plant's true model (the datasheet prior + the drive file's friction). Lockstep:
+    # exact figures, bounds 1.2x the measured. Realistic drives: 4.554 um. With the loops 4x
+    # softer (profile realistic-soft) the feed-forward carries the tracking: 18.01 um with every
+    # term; the same run fails its bound when a term is dropped: no torque offset 175.9 um,
+    # no friction 87.4 um. (The lag lead changes 18.01 by < 0.1 um here: its check is
+    # test_feedforward's closed form.) Ports: bus 47661..47664, LCM 8161..8164.
+    add_test(NAME ident.true-model-realistic COMMAND irb140-ident prior ${_dr} --friction -o ${_w}/true-realistic.yaml)
+    set_tests_properties(ident.true-model-realistic PROPERTIES FIXTURES_SETUP ident_true_model)
+    set(_sys ${PROJECT_SOURCE_DIR}/rt/tests/system_run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+    set(_csp --lockstep --drives ${_m}/irb140-drives.yaml --mode CSP -m ${_w}/true-realistic.yaml)
+    add_test(NAME rt_csp_feedforward_realistic COMMAND ${_sys} 47661 8161 5.5 "--lockstep -p realistic" -- ${_csp} -p realistic)
+    add_test(NAME rt_csp_feedforward_soft COMMAND ${_sys} 47662 8162 22 "--lockstep -p realistic-soft" -- ${_csp} -p realistic-soft)
+    add_test(NAME rt_csp_soft_without_torque_offset
+             COMMAND ${_sys} 47663 8163 22 "--lockstep -p realistic-soft" -- ${_csp} -p realistic-soft --feedforward none)
+    add_test(NAME rt_csp_soft_without_friction_feedforward
+             COMMAND ${_sys} 47664 8164 22 "--lockstep -p realistic-soft" -- ${_csp} -p realistic-soft --feedforward rigid,lag)
+    set_tests_properties(rt_csp_feedforward_realistic rt_csp_feedforward_soft PROPERTIES FIXTURES_REQUIRED ident_true_model
+      PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL:" LABELS system TIMEOUT 300)
+    set_tests_properties(rt_csp_soft_without_torque_offset rt_csp_soft_without_friction_feedforward PROPERTIES
+      FIXTURES_REQUIRED ident_true_model PASS_REGULAR_EXPRESSION "FAIL: max TCP error [0-9.]+ um > 22 um"
+      FAIL_REGULAR_EXPRESSION "PASS:|did not complete|exited|no error figure" LABELS system TIMEOUT 300)
   endif()
 endif()

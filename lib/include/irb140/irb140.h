@@ -13,5 +13,6 @@
 #include "irb140/trajectory/online_move.h"
 #include "irb140/timing/timing.h"
 #include "irb140/control/controller.h"
+#include "irb140/control/feedforward.h"
 #include "irb140/sim/simulation.h"
 #endif

@@ -20,6 +20,7 @@ static int setup_sim(plant_loop *p, const double period)
     irb140_model m;
     irb140_drive_profile prof;
     if (cli_load_model("irb140-plant", p->opt.model, &m)) return 1;
+    if (p->opt.payload && cli_add_payload("irb140-plant", p->opt.payload, &m)) return 1;
     if (cli_load_drive_profile("irb140-plant", p->opt.drives, p->opt.profile, &prof)) return 1;
     if (prof.dof != m.dof) {
         fprintf(stderr, "irb140-plant: profile %s has %d joints, the model %d\n", prof.name, prof.dof, m.dof);

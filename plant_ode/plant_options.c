@@ -34,6 +34,7 @@ static void usage(FILE *f)
             "      --private-protocol the former private drive protocol instead (one CAN FD bus SPEC,\n"
             "                        default vcan0 if present, else %s; being retired)\n"
             "  -m, --model FILE      model file (default %s)\n"
+            "      --payload FILE    a payload on the flange (docs/model-file.md, \"Payload file\")\n"
             "  -d, --drives FILE     drive file (default %s)\n"
             "  -p, --profile NAME    drive profile: ideal or realistic (default ideal)\n"
             "  -r, --rate HZ         control rate (default 1000)\n"
@@ -122,6 +123,7 @@ static int take_option(plant_options *o, int c, char *arg)
         break;
     }
     case 1004: o->private_protocol = 1; break;
+    case 1005: o->payload = arg; break;
     case 'h': usage(stdout); exit(0);
     default: usage(stderr); return 2;
     }
@@ -161,6 +163,7 @@ int plant_options_parse(int argc, char **argv, plant_options *o)
         {"truth-every", required_argument, 0, 'E'},
         {"bus-file", required_argument, 0, 1000}, {"export-eds", required_argument, 0, 1001},
         {"sync-timeout", required_argument, 0, 1002}, {"heartbeat-floor", required_argument, 0, 1003}, {"private-protocol", no_argument, 0, 1004},
+        {"payload", required_argument, 0, 1005},
         {"help", no_argument, 0, 'h'},          {0, 0, 0, 0}};
     set_defaults(o);
     int c;

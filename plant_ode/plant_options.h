@@ -9,7 +9,8 @@
 typedef struct plant_options {
     const char *bus, *model, *drives, *profile, *truth, *integrator, *lcm_url;
     const char *bus_file;   /* CANopen network (irb140-bus/1) of the CiA 402 drives; NULL: built in */
-    int private_protocol;   /* --private-protocol: the former drive protocol instead of CANopen */
+    int private_protocol;
+    const char *payload;    /* --payload: a payload file on the flange (docs/model-file.md) */   /* --private-protocol: the former drive protocol instead of CANopen */
     const char *export_eds; /* write the CiA 402 drive's EDS here and exit */
     double sync_timeout_ms; /* CiA 402 drives: no SYNC this long is EMCY 0x8100; 0: 1.5 periods */
     int heartbeat_floor_ms; /* CiA 402 drives, lockstep: least wall-clock master-heartbeat time */

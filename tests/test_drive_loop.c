@@ -5,8 +5,11 @@
  * a late SYNC (holds the last target, no feed-forward), CSV's reference, the PI's integral
  * (K_v/T_i·e·T_d per step), halt (v_ref = 0, no offset) and the anti-windup (the integral
  * is frozen while the clamp holds in the error's direction and moves again when the error
- * reverses).
+ * reverses), and the velocity feed-forward closed in a loop: a joint J·q̈ = τ following a ramp
+ * at v in CSP settles on the path with it, and v/K_p behind without it (the PI velocity loop
+ * holds q̇ = v_ref = K_p·e, the P position loop's steady error).
  */
+#include <math.h>
 #include "testutil.h"
 #include "irb140/drive/drive_loop.h"
 
@@ -71,6 +74,39 @@ static void test_anti_windup(void **s)
     assert_near(l.integral, G.kv / G.ti * (-0.1) * TD, 1e-12);
 }
 
+/* A ramp q*(t) = v·t through the drive's CSP loop on J·q̈ = τ, 1 kHz SYNCs, 8 kHz loop; the
+   steady following error after 1 s. v_off = −(q1 − q0)/T cancels the interpolation's
+   velocity feed-forward (the same as a drive without one). */
+static double ramp_following_error(int with_velocity_feedforward)
+{
+    const double J = 0.05, v = 0.4, T = 1e-3;
+    irb140_drive_loop l;
+    irb140_drive_loop_reset(&l);
+    double q = 0, qd = 0, t = 0;
+    for (int k = 0; k < 1000; ++k) {
+        const irb140_drive_setpoint sp = {.mode = IRB140_LOOP_POSITION, .q0 = v * k * T, .q1 = v * (k + 1) * T,
+                                          .v_off = with_velocity_feedforward ? 0.0 : -v, .period = T};
+        irb140_drive_loop_sync(&l);
+        for (int j = 0; j < 8; ++j) {
+            const double tau = irb140_drive_loop_step(&G, &sp, &l, q, qd, TD);
+            /* exact for constant τ over the step */
+            q += qd * TD + 0.5 * tau / J * TD * TD;
+            qd += tau / J * TD;
+            t += TD;
+        }
+    }
+    return v * t - q;
+}
+
+static void test_velocity_feedforward_dropped(void **s)
+{
+    (void)s;
+    const double behind = 0.4 / G.kp; /* v/K_p */
+    const double with = ramp_following_error(1), without = ramp_following_error(0);
+    assert_true(fabs(with) < 0.01 * behind);
+    assert_near(without, behind, 0.02 * behind);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -78,6 +114,7 @@ int main(void)
         cmocka_unit_test(test_late_sync_holds),
         cmocka_unit_test(test_csv_and_halt),
         cmocka_unit_test(test_anti_windup),
+        cmocka_unit_test(test_velocity_feedforward_dropped),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

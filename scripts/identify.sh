@@ -17,7 +17,8 @@
 # Usage: scripts/identify.sh [--short] [--port-base P] [BUILD_DIR] [OUT_DIR]
 #   defaults: build, BUILD_DIR/identify; --short: trajectories/excitation-short.yaml (20 s,
 #   for the ctest)
-#   --port-base P: bus ports P+1..P+6 (udp://239.255.40.1), LCM ports 8100+(P-47600)+1..6;
+#   --port-base P: bus ports P+1..P+6 (each the groups 239.255.40.1-3 of the CANopen network),
+#   LCM ports 8100+(P-47600)+1..6;
 #   P in 47600, 47610, ..., 47690 (default 47600), so that concurrent runs never share a bus.
 # Exit status: 0 when every step ran, the validation met its noise-floor gate (1.2x) and the
 # closing-the-loop target was met; 1 otherwise.
@@ -61,13 +62,14 @@ trap cleanup EXIT INT TERM
 
 run() { # run NAME N PROGRAM [rt options...]: plant + executive on bus port PORT_BASE + N
     name=$1; n=$2; prog=$3; shift 3
-    B="udp://239.255.40.1:$((PORT_BASE + n))"
+    P=$((PORT_BASE + n)) # the built-in CANopen network: its three buses the groups 239.255.40.1-3 on P
+    B="udp://239.255.40.1:$P,udp://239.255.40.2:$P,udp://239.255.40.3:$P"
     U="udpm://239.255.76.67:$((8100 + PORT_BASE - 47600 + n))?ttl=0"
     rm -f "$OUT/$name.lcm" "$OUT/$name.truth"
-    $PLANT --private-protocol --bus "$B" --lockstep -m models/irb140.yaml $D --truth "$OUT/$name.truth" > "$OUT/$name.plant.txt" 2>&1 &
+    $PLANT --bus "$B" --lockstep -m models/irb140.yaml $D --truth "$OUT/$name.truth" > "$OUT/$name.plant.txt" 2>&1 &
     PLANT_PID=$!
     status=0
-    $RT --private-protocol --bus "$B" --lockstep --start --exit-when-done --priority 0 --lcm "$U" --log "$OUT/$name.lcm" \
+    $RT --bus "$B" --lockstep --start --exit-when-done --priority 0 --lcm "$U" --log "$OUT/$name.lcm" \
         $D -q --program "$prog" "$@" > "$OUT/$name.rt.txt" 2>&1 || status=$?
     kill "$PLANT_PID" 2>/dev/null || true
     wait "$PLANT_PID" 2>/dev/null || true

@@ -189,8 +189,10 @@ static void actual_values(plant_axis *a, double q, double qd)
     int32_t c = 0;
     if (irb140_drive_encoder_of_position(a->p, q, &c) == 0) a->o.position_actual = c;
     if (irb140_drive_encoder_of_velocity(a->p, qd, &c) == 0) a->o.velocity_actual = c;
-    const double tau_motor = d->tau_motor[a->joint] / a->p->gear_ratio; /* N·k_t·i at the joint */
-    const double pm = tau_motor / a->p->rated_torque * 1e3;
+    /* 6077h from the measured current, as a drive knows it: the actual one plus the sensor's
+       noise and quantisation (drive.h); the ground truth keeps the actual */
+    const double i_measured = irb140_drive_current_measured(a->p, &d->dv[a->joint]);
+    const double pm = a->p->torque_constant * i_measured / a->p->rated_torque * 1e3; /* motor side */
     a->o.torque_actual = (int16_t)lround(fmax(-32767.0, fmin(32767.0, pm)));
     a->o.current_actual = a->o.torque_actual; /* 0x6075 is the rated torque's current */
 }

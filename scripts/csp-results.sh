@@ -26,7 +26,8 @@ PLANT_PID=
 cleanup() { [ -n "$PLANT_PID" ] && kill "$PLANT_PID" 2>/dev/null; true; }
 trap cleanup EXIT INT TERM
 
-# run NAME PLANT_OPTS -- RT_OPTS: one lockstep run of the thesis program (or --program)
+# run NAME PLANT_OPTS -- RT_OPTS: one lockstep run of trajectories/thesis.yaml (the thesis
+# program with its waits, as scripts/identify.sh runs it), or of RT_OPTS' --program
 run() {
     name=$1; shift
     popts=""
@@ -39,7 +40,8 @@ run() {
     sleep 0.3
     status=0
     "$RT" --bus "$NET" --lockstep --start --exit-when-done --priority 0 -q --lcm "udpm://239.255.76.67:$LCM?ttl=0" \
-        --log "$O/$name.lcm" --drives "$DR" -p realistic "$@" >"$O/$name.rt.txt" 2>&1 || status=$?
+        --log "$O/$name.lcm" --drives "$DR" -p realistic --program "$ROOT/trajectories/thesis.yaml" "$@" \
+        >"$O/$name.rt.txt" 2>&1 || status=$?
     kill "$PLANT_PID" 2>/dev/null || true
     wait "$PLANT_PID" 2>/dev/null || true
     PLANT_PID=

@@ -158,11 +158,11 @@ if(IRB140_BUILD_TESTS)
     FAIL_REGULAR_EXPRESSION "irb140-rt: boot|booted") # a rate accepted would go on to the boot
   # Root is needed for the real-time setup only: --user leaves it before the first cycle.
   add_test(NAME rt_drops_root
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/drop_root.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 47407 7907)
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/drop_root.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 47575,47576,47577 7907)
   set_tests_properties(rt_drops_root PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "PASS")
   # --cpu: the loop alone on its CPU, the other threads off it; --cpu-latency held while running.
   add_test(NAME rt_cpu_placement
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpu_placement.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 47408 7908)
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpu_placement.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 47578,47579,47580 7908)
   set_tests_properties(rt_cpu_placement PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "PASS")
   add_test(NAME rt_wake_early_bound COMMAND irb140-rt --rate 1000 --wake-early 500 --priority 0)
   set_tests_properties(rt_wake_early_bound PROPERTIES

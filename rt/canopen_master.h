@@ -51,6 +51,7 @@ typedef struct rt_co_master {
     uint8_t counter;            /* SYNC counter of this cycle (1..0x1019) */
     uint64_t cycles;
     int time_seen[IRB140_BUS_MAX];
+    int before_sync;            /* draining before this cycle's SYNC: a TPDO now is late */
     irb140_co_hb_producer hb;
     irb140_co_hb_consumer hbc;
     irb140_co_hb_monitor monitors[IRB140_MAX_DOF];

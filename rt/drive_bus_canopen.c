@@ -70,7 +70,6 @@ static int send_sync(rt_drive_bus *db, rt_co_master *m)
     const int hb_due = irb140_co_hb_producer_process(&m->hb, IRB140_CO_STATE_OPERATIONAL, cycle_now(m), &hb, &reason) == 1;
     int result = 0;
     for (int b = 0; b < m->cfg.bus_count; ++b) {
-        if (m->lockstep) irb140_can_set_injection_time(m->bus[b], (int64_t)m->cycles * m->period_ns);
         int rc = irb140_can_send(m->bus[b], &sync);
         if (rc) {
             db->count.send_errors++;
@@ -98,17 +97,39 @@ static void take_tpdo(rt_drive_bus *db, const rt_co_node *n, const rt_pdo_map *p
     j->ever = 1;
 }
 
-static int handle_tpdo(rt_drive_bus *db, rt_co_master *m, const irb140_can_frame *f)
+/* A TPDO's frame and values as the mapping and CiA 402 allow them: exactly the mapped length
+   (CiA 301 7.2.2.2: shorter and longer are both errors, EMCY 0x8210 / 0x8220 on a slave), a
+   classical frame, and a status word that is one of the states (CiA 402 table 30). */
+static int tpdo_valid(const rt_pdo_map *p, const irb140_can_frame *f, int64_t *v, const char **reason)
+{
+    if (f->len != p->length || (f->flags & IRB140_CAN_FLAG_FD)) {
+        *reason = "TPDO length or format is not the mapping's";
+        return 0;
+    }
+    if (irb140_co_pdo_unpack(p->entry, p->count, f->data, f->len, v, reason) != 0) return 0;
+    const int sw = rt_pdo_map_slot(p, IRB140_402_STATUSWORD);
+    if (sw >= 0 && irb140_drive_state_of_statusword((uint16_t)v[sw]) == IRB140_DS_COUNT) {
+        *reason = "TPDO status word matches no CiA 402 state";
+        return 0;
+    }
+    return 1;
+}
+
+/* A TPDO of node n on its own bus. Before this cycle's SYNC went out it answers an earlier
+   one: late, counted and dropped, never used (synchronous TPDOs carry no SYNC counter). */
+static int handle_tpdo(rt_drive_bus *db, rt_co_master *m, int b, const irb140_can_frame *f)
 {
     for (int i = 0; i < m->node_count; ++i) {
         rt_co_node *n = &m->node[i];
         for (int k = 0; k < n->tpdo_count; ++k) {
-            if (n->tpdo[k].cob_id != f->id) continue;
+            if (n->tpdo[k].cob_id != f->id || n->bus != b) continue;
             int64_t v[IRB140_BUS_MAX_MAP];
             const char *reason = NULL;
-            if (irb140_co_pdo_unpack(n->tpdo[k].entry, n->tpdo[k].count, f->data, f->len, v, &reason) != 0) {
+            if (!tpdo_valid(&n->tpdo[k], f, v, &reason)) {
                 db->count.frames_bad++;
                 db->last_decode_error = reason;
+            } else if (m->before_sync) {
+                db->count.frames_late++;
             } else {
                 if (n->tpdo_got[k]) db->count.frames_duplicate++;
                 n->tpdo_got[k] = 1;
@@ -155,8 +176,13 @@ static void handle_heartbeat(rt_drive_bus *db, rt_co_master *m, const irb140_can
         return;
     }
     uint8_t node = 0, state = 0;
-    if (irb140_co_heartbeat_decode(f, &node, &state, NULL) == 0 && node >= 1 && node <= m->node_count)
+    if (irb140_co_heartbeat_decode(f, &node, &state, NULL) == 0) {
+        if (node < 1 || node > m->node_count) {
+            db->count.frames_unknown++; /* a node not on this network */
+            return;
+        }
         db->joint[node - 1].nmt_state = state;
+    }
     if (rc == 1 && (ev.kind == IRB140_CO_HB_EV_BOOTUP || (ev.kind == IRB140_CO_HB_EV_STATE && ev.state != IRB140_CO_STATE_OPERATIONAL))) {
         char text[160];
         irb140_co_hb_event_format(&ev, text, sizeof text);
@@ -187,14 +213,14 @@ static void handle_frame(rt_drive_bus *db, int b, const irb140_can_frame *f)
     rt_co_master *m = db->canopen;
     if (f->id & IRB140_CAN_ERR_FLAG) {
         handle_error_frame(db, b, f);
-    } else if (handle_tpdo(db, m, f)) {
+    } else if (handle_tpdo(db, m, b, f)) {
     } else if (f->id > IRB140_CO_COB_EMCY && f->id <= IRB140_CO_COB_EMCY + IRB140_CO_NODE_MAX) {
         handle_emcy(db, m, f);
     } else if (f->id > IRB140_CO_COB_HEARTBEAT && f->id <= IRB140_CO_COB_HEARTBEAT + IRB140_CO_NODE_MAX) {
         handle_heartbeat(db, m, f);
     } else if (f->id == IRB140_CO_COB_TIME) {
         if (irb140_drive_decode_time(f, NULL, &db->last_decode_error) != 0) db->count.frames_bad++;
-        else m->time_seen[b] = 1;
+        else if (!m->before_sync) m->time_seen[b] = 1; /* an earlier cycle's TIME ends nothing now */
     } else {
         db->count.frames_unknown++;
     }
@@ -315,6 +341,13 @@ int rt_co_bus_exchange(rt_drive_bus *db, int64_t deadline_ns, int64_t *io_ns)
     for (int i = 0; i < db->dof; ++i) db->joint[i].emcy_new = 0;
     for (int b = 0; b < m->cfg.bus_count; ++b) m->time_seen[b] = 0;
     mark_due(m);
+    /* what came after the last cycle's wait (frames held back by the injection are due now):
+       answers to earlier SYNCs, heartbeats, EMCY */
+    if (m->lockstep)
+        for (int b = 0; b < m->cfg.bus_count; ++b) irb140_can_set_injection_time(m->bus[b], (int64_t)m->cycles * m->period_ns);
+    m->before_sync = 1;
+    drain(db);
+    m->before_sync = 0;
     const int64_t t0 = rt_co_now_ns();
     int rc = send_sync(db, m);
     if (rc) return rc;

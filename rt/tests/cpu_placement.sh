@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # With --cpu N the executive's loop thread runs on CPU N alone and its other threads keep off
 # it; with --cpu-latency 0 it holds /dev/cpu_dma_latency at 0 while it runs and lets go at exit.
-# Usage: cpu_placement.sh BUILD SOURCE BUS_PORT LCM_PORT   (exit 77 = skipped: fewer than 2 CPUs)
+# Usage: cpu_placement.sh BUILD SOURCE BUS_PORT_A,B,C LCM_PORT   (exit 77 = skipped: fewer than 2 CPUs)
 . "$(dirname "$0")/fault_lib.sh" "$@"
 allowed=$(taskset -pc $$ | sed 's/.*: //')
 ncpu=$(nproc)

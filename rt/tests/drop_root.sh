@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Started as root with --user nobody, the executive leaves root after its real-time setup:
 # the running process's uids are nobody's, it cannot regain root, and the run is unaffected.
-# Usage: drop_root.sh BUILD SOURCE BUS_PORT LCM_PORT   (exit 77 = skipped: not root)
+# Usage: drop_root.sh BUILD SOURCE BUS_PORT_A,B,C LCM_PORT   (exit 77 = skipped: not root)
 . "$(dirname "$0")/fault_lib.sh" "$@"
 [[ $(id -u) -eq 0 ]] || { echo "SKIP: not running as root, nothing to drop"; exit 77; }
 nobody=$(id -u nobody 2>/dev/null) || { echo "SKIP: no user nobody"; exit 77; }

@@ -1,45 +1,48 @@
 #!/usr/bin/env bash
-# Bus faults during a lockstep run of the thesis trajectory (5 s of simulated time at 1 kHz):
-# feedback frames lost, delayed or duplicated on the executive's receive side (the user-space
-# bus's injection, udp://G:P?drop=..&delay=..&dup=..&id=..&mask=..&seed=.., docs/can-bus.md),
-# and hostile frames from a third node, one after each SYNC (unknown ids, wrong length or
-# format, values out of range, error frames, bus-off). Lockstep makes every count exact: the
-# executive's lost / late / duplicate counters must equal what the injection reports it did,
-# the hostile frames counted must equal what the third node sent, FAULT comes exactly at the
-# documented threshold (--missing-limit consecutive cycles; bus-off), no torque is ever
-# non-finite, and the same seed gives the same run to the last printed digit (same_seed).
-# Usage: fault_bus.sh BUILD SOURCE BUS_PORT LCM_PORT SCENARIO
+# Bus faults during a lockstep run of the thesis trajectory (5 s of simulated time at 1 kHz) on
+# the CANopen network (three buses, models/irb140-bus.yaml): TPDO1s (0x180 + node: status word,
+# position, torque) lost, delayed or duplicated on the master's receive side of every bus (the
+# user-space bus's injection, udp://G:P?drop=..&delay=..&dup=..&id=..&mask=..&seed=..,
+# docs/can-bus.md), and hostile frames from another node, one after each SYNC (ids the master
+# must ignore, TPDOs of the wrong length, status words that are no CiA 402 state, error frames,
+# error-passive, bus-off). Lockstep makes every count exact: the master's lost / late /
+# duplicate counters must equal what the injection reports it did, the hostile frames counted
+# must equal what the other node sent, FAULT comes exactly at the documented threshold
+# (--missing-limit consecutive cycles of a missing TPDO; error-passive; bus-off), no torque is
+# ever non-finite, and the same seed gives the same run to the last printed digit (same_seed).
+# Usage: fault_bus.sh BUILD SOURCE BUS_PORT_A,B,C LCM_PORT SCENARIO
 . "$(dirname "$0")/fault_lib.sh" "$@"
 scenario=$5
 duration=5 limit=3 query="" inject="" expect=ok
 # max TCP error bounds, um: lockstep runs are exact, so each sits just above its scenario's
-# figure (docs/reliability.md), with 20 % for another compiler's or libm's rounding. Without
-# faults the first 5 s give 0.801 um; frames that never reach the controller (duplicates, hostile
-# frames) must leave it there; lost feedback is carried forward by its velocity (a stale state
-# used as is gives 400-830 um)
-bound=1.0
-feedback="id=0x180&mask=0x780"   # the injection acts on FEEDBACK frames only
+# figure on this network (docs/reliability.md), with 20 % for another compiler's or libm's
+# rounding (1.2 x the figure, rounded up to 0.1 um). Without faults the first 5 s give 2.024 um;
+# frames that never reach the controller (duplicates, hostile frames) must leave it there; a
+# lost TPDO1 is carried forward by the velocity of TPDO2 (which still comes), so losses leave
+# the error near the clean figure
+bound=2.5
+feedback="id=0x180&mask=0x780"   # the injection acts on the TPDO1s (0x181..0x186) only
 case $scenario in
-  loss1)           query="drop=0.01&seed=7"; bound=5.6 ;;
+  loss1)           query="drop=0.01&seed=7"; bound=2.3 ;;   # 1.913 um
   loss10)          query="drop=0.10&seed=7"; expect="no feedback for 3 consecutive cycles" ;;
-  loss10_tolerant) query="drop=0.10&seed=7"; limit=10; bound=12.8 ;;
-  delay)           query="delay=0.02&delay_us=3000&seed=7"; bound=6.1 ;;
+  loss10_tolerant) query="drop=0.10&seed=7"; limit=10; bound=7.2 ;;   # 5.935 um
+  delay)           query="delay=0.02&delay_us=3000&seed=7"; bound=2.4 ;;   # 1.970 um
   dup)             query="dup=0.05&seed=7" ;;
-  same_seed)       query="drop=0.01&delay=0.01&delay_us=2000&dup=0.02&seed=3"; bound=3.5 ;;
+  same_seed)       query="drop=0.01&delay=0.01&delay_us=2000&dup=0.02&seed=3"; bound=2.4 ;;   # 1.937 um
   unknown)         inject="unknown 2000 sync" ;;
   baddlc)          inject="baddlc 1000 sync" ;;
   badvalue)        inject="badvalue 1000 sync" ;;
-  errpassive)      inject="errpassive 500 sync" ;;
+  errpassive)      inject="errpassive 500 sync"; expect="CAN error-passive" ;;
   busoff)          inject="busoff sync"; expect="CAN bus-off" ;;
   *) echo "unknown scenario $scenario"; exit 2 ;;
 esac
-rt_bus=$bus${query:+?$query&$feedback}
+rt_bus=$(bus_specs "${query:+$query&$feedback}")
 
 # one lockstep run: the executive's output in $work/rt.log, the log's analysis in $work/check.out
 run_once() {
   if [[ -n "$inject" ]]; then
     # shellcheck disable=SC2086
-    "$tests_bin/fault_inject" "$bus" $inject >"$work/inject.log" 2>&1 &
+    "$tests_bin/fault_inject" "$bus_file" "$bus" $inject >"$work/inject.log" 2>&1 &
     inject_pid=$!
     pids+=("$inject_pid")
     for _ in $(seq 50); do grep -q ready "$work/inject.log" 2>/dev/null && break; sleep 0.05; done

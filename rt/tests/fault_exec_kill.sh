@@ -1,21 +1,25 @@
 #!/usr/bin/env bash
-# The executive killed (SIGKILL) mid-trajectory, real time: every drive faults on its SYNC
-# watchdog (EMCY 0x8130 from all six, within the watchdog's periods of the last SYNC) and
-# brakes; in the plant's ground truth the brakes stay engaged and the joints stay put.
-# Lockstep: the drives' watchdog is wall time there (at least 250 ms, docs/plant.md); every drive
-# still faults with EMCY 0x8130 and the brakes engage (no period passes without SYNC, so the
-# joints stay put by construction: the truth file is not checked).
-# Usage: fault_exec_kill.sh BUILD SOURCE BUS_PORT LCM_PORT [lockstep|realtime]
+# The executive killed (SIGKILL) mid-trajectory, real time: every drive loses the master's
+# heartbeat (it consumes 0x77F: 0x1016, master_timeout_ms of the bus file) and quick-stops
+# (0x6007 = 3), EMCY 0x8130 from all six within that time of the last SYNC, and brakes; in the
+# plant's ground truth the brakes stay engaged and the joints stay put. The drives' SYNC timeout
+# is set far above it (1 s), so that the heartbeat is what they react to.
+# Lockstep: the drives' heartbeat monitor is wall time there (at least 250 ms, docs/plant.md);
+# every drive still faults with EMCY 0x8130 and the brakes engage (no period passes without
+# SYNC, so the joints stay put by construction: the truth file is not checked).
+# Usage: fault_exec_kill.sh BUILD SOURCE BUS_PORT_A,B,C LCM_PORT [lockstep|realtime]
 mode=${5:-realtime}
 [[ $mode == realtime ]] && FAULT_RETRY_ON_STALL=1
 . "$(dirname "$0")/fault_lib.sh" "$@"
-watchdog=50   # periods of 1 ms (the plant's default is 10; a shared machine's pauses need more)
+# the drives' consumer time of the master's heartbeat, ms (0x1016.1's low 16 bits)
+hb_ms=$(sed -n 's/^ *master_timeout_ms: *\([0-9]*\).*/\1/p' "$bus_file")
+[[ -n "$hb_ms" ]] || fail "no master_timeout_ms in $bus_file"
 start_listener 60
 if [[ $mode == lockstep ]]; then
-  start_plant plant --lockstep --watchdog $watchdog
+  start_plant plant --lockstep
   start_rt "$bus" --lockstep --start
 else
-  start_plant plant --watchdog $watchdog --truth "$work/truth.txt"
+  start_plant plant --sync-timeout 1000 --truth "$work/truth.txt"
   start_rt "$bus" --start --priority 80 --missing-limit 20
 fi
 wait_status "ACTIVE running" 20 >/dev/null || fail "the program did not start"
@@ -29,13 +33,13 @@ kill -TERM "$plant_pid"; wait "$plant_pid"; prc=$?
 echo "$listen"
 for n in 1 2 3 4 5 6; do
   line=$(grep "^node $n " <<<"$listen")
-  [[ "$line" == *"emcy 0x8130"* ]] || fail "drive $n sent no SYNC-lost EMCY: $line"
+  [[ "$line" == *"emcy 0x8130"* ]] || fail "drive $n sent no heartbeat-lost EMCY: $line"
   ms=$(sed -n 's/.*after_last_sync_ms \([0-9.]*\).*/\1/p' <<<"$line")
   [[ $mode == lockstep ]] && continue
-  is "$ms" "<=" $((watchdog + 25)) || fail "drive $n faulted $ms ms after the last SYNC (watchdog $watchdog ms)"
+  is "$ms" "<=" $((hb_ms + 25)) || fail "drive $n faulted $ms ms after the last SYNC (master heartbeat consumed for $hb_ms ms)"
 done
 if [[ $mode == lockstep ]]; then
-  echo "PASS (lockstep): all six drives faulted on the SYNC watchdog after the executive was killed"
+  echo "PASS (lockstep): all six drives faulted on the master's heartbeat loss after the executive was killed"
   exit 0
 fi
 # ground truth: after the last period with the brakes released every brake stays engaged; the
@@ -54,5 +58,5 @@ awk '!/^#/ && NF == 38 { n++; t[n] = $1; b[n] = $NF; for (i = 2; i <= 7; i++) q[
     }
     printf "truth: brakes engaged at t = %.3f s, then %d periods: brakes released in %d; stopping distance %.3g rad, then max |dq| %.3g rad over %.1f s\n", t[last + 1], n - last, bad, stop, creep, (n - s) / 1000
     exit !(bad == 0 && stop < 0.05 && creep < 1e-5 && n - s > 500)
-  }' "$work/truth.txt" || fail "the joints moved or a brake opened after the watchdog"
-echo "PASS: all six drives faulted on the SYNC watchdog and braked; the joints stayed put"
+  }' "$work/truth.txt" || fail "the joints moved or a brake opened after the heartbeat loss"
+echo "PASS: all six drives faulted on the master's heartbeat loss and braked; the joints stayed put"

@@ -6,7 +6,7 @@
 # engaged; then, ACTIVE, a flood of 500 commands in 0.5 s: at most the burst plus the refill is accepted,
 # the rest is refused by the rate limit, the loop keeps its rate and nothing faults. The rate
 # limit is per second of wall time: the flood runs in real time only.
-# Usage: fault_lcm_commands.sh BUILD SOURCE BUS_PORT LCM_PORT lockstep|realtime
+# Usage: fault_lcm_commands.sh BUILD SOURCE BUS_PORT_A,B,C LCM_PORT lockstep|realtime
 mode=${5:-realtime}
 [[ $mode == realtime ]] && FAULT_RETRY_ON_STALL=1
 . "$(dirname "$0")/fault_lib.sh" "$@"
@@ -16,7 +16,7 @@ if [[ $mode == lockstep ]]; then
   start_plant plant --lockstep --truth "$work/truth.txt"
   start_rt "$bus" --lockstep --telemetry-every 100
 else
-  start_plant plant --watchdog 500 --truth "$work/truth.txt"
+  start_plant plant --sync-timeout 1000 --truth "$work/truth.txt"
   start_rt "$bus" --priority 80 --missing-limit 50 --rate 500
 fi
 wait_status "state INACTIVE" 10 >/dev/null || fail "the executive did not come up"

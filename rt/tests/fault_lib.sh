@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Shared by the fault-injection scripts (rt/tests/faults.cmake) and the executive's other
-# process-level tests: private bus and LCM ports, plant and executive start, process
-# bookkeeping with cleanup on every exit, and small assertions.
-# Usage (sourced): . fault_lib.sh BUILD SOURCE BUS_PORT LCM_PORT
+# process-level tests: the CiA 301/402 network of models/irb140-bus.yaml on private
+# user-space bus ports (its buses A, B, C; given explicitly, whatever irb140-rt's default
+# protocol), an LCM port, plant and executive start, process bookkeeping with cleanup on
+# every exit, and small assertions.
+# Usage (sourced): . fault_lib.sh BUILD SOURCE BUS_PORT_A,BUS_PORT_B,BUS_PORT_C LCM_PORT
 set -u
 # A real-time run on a shared machine can be stopped by the machine itself: scripts that set
 # FAULT_RETRY_ON_STALL run under stall.sh's policy (a stalled failure is run once more, then
@@ -14,7 +16,17 @@ if [[ -n "${FAULT_RETRY_ON_STALL:-}" && -z "${FAULT_CHILD:-}" ]]; then
   exit $?
 fi
 build=$1 source=$2
-bus="udp://239.255.40.1:$3"
+bus_file="$source/models/irb140-bus.yaml"
+IFS=, read -r -a bus_ports <<<"$3"
+[[ ${#bus_ports[@]} -eq 3 ]] || { echo "FAIL: three bus ports (A,B,C of $bus_file) expected, got '$3'"; exit 2; }
+# bus_specs QUERY : the three buses' specs, each with the user-space bus's query (fault
+# injection on that handle's receive side, docs/can-bus.md) when QUERY is not empty
+bus_specs() {
+  local p out=""
+  for p in "${bus_ports[@]}"; do out+="${out:+,}udp://239.255.40.1:$p${1:+?$1}"; done
+  echo "$out"
+}
+bus=$(bus_specs "")
 lcm="udpm://239.255.76.67:$4?ttl=0"
 work=$(mktemp -d)
 pids=()
@@ -44,29 +56,30 @@ cmd() { "$build/rt/irb140-cmd" --lcm "$lcm" --timeout 3 "$@"; }
 chrt_plant=()
 chrt -f 70 true 2>/dev/null && chrt_plant=(chrt -f 70)
 
-# start_plant NAME ARGS... : the plant on the private bus, pid in $plant_pid
+# start_plant NAME ARGS... : the plant's six CiA 402 drives on the private buses, pid in $plant_pid
 start_plant() {
   local name=$1; shift
   local rt=("${chrt_plant[@]}")
   [[ " $* " == *" --lockstep "* ]] && rt=()
-  "${rt[@]}" "$build/plant_ode/irb140-plant" --bus "$bus" -m "$source/models/irb140.yaml" \
+  "${rt[@]}" "$build/plant_ode/irb140-plant" --bus-file "$bus_file" --bus "$bus" -m "$source/models/irb140.yaml" \
     -d "$source/models/irb140-drives.yaml" "$@" >"$work/$name.log" 2>&1 &
   plant_pid=$!
   pids+=("$plant_pid")
   sleep 0.3
 }
-# start_rt BUS ARGS... : the executive (bus spec given: it may carry fault injection), pid in $rt_pid
+# start_rt BUSES ARGS... : the executive as CANopen master (the buses' specs given: they may
+# carry fault injection), pid in $rt_pid
 start_rt() {
   local b=$1; shift
   local prio=()
   [[ " $* " == *" --lockstep "* ]] && prio=(--priority 0)
-  "$build/rt/irb140-rt" --bus "$b" --lcm "$lcm" --log "$work/run.lcm" -q "${prio[@]}" "$@" >"$work/rt.log" 2>&1 &
+  "$build/rt/irb140-rt" --bus-file "$bus_file" --bus "$b" --lcm "$lcm" --log "$work/run.lcm" -q "${prio[@]}" "$@" >"$work/rt.log" 2>&1 &
   rt_pid=$!
   pids+=("$rt_pid")
 }
-# start_listener SECONDS : CAN listener (control words, EMCY), output in $work/listen.out
+# start_listener SECONDS : CAN listener on all buses (RPDO control words, EMCY), output in $work/listen.out
 start_listener() {
-  "$tests_bin/fault_inject" "$bus" listen "$1" >"$work/listen.out" 2>&1 &
+  "$tests_bin/fault_inject" "$bus_file" "$bus" listen "$1" >"$work/listen.out" 2>&1 &
   listen_pid=$!
   pids+=("$listen_pid")
   for _ in $(seq 50); do grep -q listening "$work/listen.out" 2>/dev/null && break; sleep 0.05; done

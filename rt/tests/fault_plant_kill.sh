@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
-# The plant killed (SIGKILL) mid-trajectory (lockstep): the executive enters FAULT within 3
-# cycles of the last complete feedback, commands quick stop to every drive and publishes the
-# reason; a restarted plant does not make it resume: activation is refused until RESET, and
-# the restarted drives stay braked (no motion in its ground truth) until then.
-# Usage: fault_plant_kill.sh BUILD SOURCE BUS_PORT LCM_PORT
+# The plant killed (SIGKILL) mid-trajectory (lockstep, CANopen): the master enters FAULT within 3
+# cycles of the last complete TPDOs (--missing-limit), commands quick stop to every drive and
+# publishes the reason; a restarted plant does not make it resume: activation is refused until
+# RESET, and after it as long as the restarted drives are unconfigured (a CiA 301 node that
+# boots loses its PDO mapping; the master configures only before its loop); the restarted
+# drives stay braked (no motion in the ground truth) meanwhile; a new executive boots them and
+# activates.
+# Usage: fault_plant_kill.sh BUILD SOURCE BUS_PORT_A,B,C LCM_PORT
 . "$(dirname "$0")/fault_lib.sh" "$@"
 # a heavier inner step slows lockstep down to about real time, so that "mid-trajectory" is easy to hit
 plant_args=(--lockstep --inner-step 2e-5)
@@ -37,24 +40,35 @@ awk '!/^#/ && NF == 38 { n++; if ($NF != 63) bad++; for (i = 2; i <= 7; i++) { i
   "$work/truth2.txt" || fail "the restarted plant moved or released a brake before RESET"
 out=$(cmd --wait-state INACTIVE reset) || fail "reset refused: $out"
 echo "reset -> $out"
-out=$(cmd --wait-drives --wait-state ACTIVE activate) || fail "activate after reset refused: $out"
-echo "activate after reset -> $out"
-sleep 0.5
+# the restarted drives booted afresh: PRE-OPERATIONAL, their configuration (PDO mappings,
+# heartbeats, mode) lost; the master configures by SDO only before its loop, so they send no
+# TPDO and activation stays refused: the state of every joint is unknown
+out=$(cmd activate); rc=$?
+[[ $rc -eq 1 && "$out" == *"not every drive has sent feedback"* ]] || fail "activate with unconfigured drives not refused ($rc): $out"
+echo "activate after reset, drives unconfigured -> $out"
 out=$(cmd shutdown) || fail "shutdown refused: $out"
 wait_exit "$rt_pid" 10 || fail "the executive did not exit after shutdown"
 [[ $exit_rc -eq 0 ]] || fail "executive exit status $exit_rc"
-stop_listener; listen=$(cat "$work/listen.out")
-echo "$listen"
 run_check_log || fail "the LCM log is not readable to its end"
-[[ "$(logval states)" == "INACTIVE>ACTIVE>FAULT>INACTIVE>ACTIVE>INACTIVE" ]] || fail "lifecycle: $(logval states)"
+[[ "$(logval states)" == "INACTIVE>ACTIVE>FAULT>INACTIVE" ]] || fail "lifecycle: $(logval states)"
 fa=$(logval fault_after)
 is "$fa" "<=" 3 || fail "FAULT $fa cycles after the last complete feedback (> 3)"
 [[ "$(logval nonfinite)" == 0 ]] || fail "non-finite values in the telemetry"
 [[ "$(logval tau_outside_active)" == 0 ]] || fail "torque commanded outside ACTIVE"
+# a new executive boots and configures the restarted drives: activation works again
+start_rt "$bus" --lockstep --priority 0
+out=$(cmd --wait-drives --wait-state ACTIVE activate) || fail "activate with a new executive refused: $out"
+echo "a new executive, activate -> $out"
+sleep 0.5
+out=$(cmd shutdown) || fail "shutdown refused: $out"
+wait_exit "$rt_pid" 10 || fail "the new executive did not exit after shutdown"
+[[ $exit_rc -eq 0 ]] || fail "new executive exit status $exit_rc"
+stop_listener; listen=$(cat "$work/listen.out")
+echo "$listen"
 # every drive got enable operation, then quick stop at the fault
 for n in 1 2 3 4 5 6; do
   line=$(grep "^node $n " <<<"$listen")
   [[ "$line" == *"0x000f 0x0002"* ]] || fail "drive $n: no quick stop after operation: $line"
 done
-grep -q "nonzero_current_in_quick_stop 0" <<<"$listen" || fail "current commanded together with quick stop"
-echo "PASS: FAULT $fa cycles after the plant's last feedback, quick stop to all drives, no resume before reset + activate"
+grep -q "nonzero_target_in_quick_stop 0" <<<"$listen" || fail "torque commanded together with quick stop"
+echo "PASS: FAULT $fa cycles after the plant's last feedback, quick stop to all drives, no resume before reset + activate; restarted drives unconfigured until a new executive boots them"

@@ -3,11 +3,11 @@
 # (its last control word to each is shutdown 0x0006, after enable operation), exits 0, and its
 # LCM log reads to the end with the final status last; the plant then exits 0 on the other
 # signal with a complete ground-truth file whose last row has every brake engaged.
-# Usage: fault_signals.sh BUILD SOURCE BUS_PORT LCM_PORT lockstep|realtime
+# Usage: fault_signals.sh BUILD SOURCE BUS_PORT_A,B,C LCM_PORT lockstep|realtime
 FAULT_RETRY_ON_STALL=1 . "$(dirname "$0")/fault_lib.sh" "$@"
 mode=$5
 if [[ $mode == lockstep ]]; then plant_args=(--lockstep --inner-step 2e-5); rt_args=(--lockstep --priority 0)
-else plant_args=(--watchdog 500); rt_args=(--priority 80 --missing-limit 20); fi
+else plant_args=(--sync-timeout 500); rt_args=(--priority 80 --missing-limit 20); fi
 for pair in TERM:INT INT:TERM; do
   rt_sig=${pair%%:*} plant_sig=${pair##*:}
   rm -f "$work/run.lcm" "$work/truth.txt"

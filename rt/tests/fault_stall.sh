@@ -2,16 +2,17 @@
 # The executive's reaction to a stall of its own loop (docs/executive.md, "Stalls"), forced:
 # the executive is stopped (SIGSTOP) mid-trajectory and continued, as a kernel without
 # PREEMPT_RT sometimes deschedules a loop thread for 5-20 ms.
-#  1. 20 ms, shorter than the drives' SYNC watchdog (500 periods here): ride-through. The
+#  1. 20 ms, shorter than the drives' SYNC timeout (500 ms here): ride-through. The
 #     missing-feedback limit counts cycles run, so no FAULT; the run completes and its summary
 #     names the stall (how long, which move) and says that move's figures are the machine's.
-#  2. 60 ms, longer than the drives' watchdog (10 periods, the plant's default): the drives fault
-#     with EMCY 0x8130 and brake, the executive goes to FAULT for it and reports the stall.
-# Usage: fault_stall.sh BUILD SOURCE BUS_PORT LCM_PORT
+#  2. 60 ms, longer than the drives' SYNC timeout (10 ms here; the master heartbeat's 100 ms is
+#     not reached): the drives fault with EMCY 0x8100 (CiA 301: SYNC timeout) and brake, the
+#     executive goes to FAULT for it and reports the stall.
+# Usage: fault_stall.sh BUILD SOURCE BUS_PORT_A,B,C LCM_PORT
 FAULT_RETRY_ON_STALL=1 . "$(dirname "$0")/fault_lib.sh" "$@"
-# stall_run WATCHDOG STALL_S : a real-time run stopped for STALL_S s after 1 s of the program
+# stall_run SYNC_TIMEOUT_MS STALL_S : a real-time run stopped for STALL_S s after 1 s of the program
 stall_run() {
-  start_plant plant --watchdog "$1"
+  start_plant plant --sync-timeout "$1"
   start_rt "$bus" --start --duration 4 --priority 80
   wait_status "ACTIVE running" 20 >/dev/null || fail "the program did not start"
   sleep 1
@@ -31,7 +32,7 @@ grep -q "final state INACTIVE" "$work/rt.log" || fail "ride-through: did not end
 echo "ride-through: a 20 ms stop reported as a $longest ms stall, no FAULT"
 
 stall_run 10 0.06
-[[ $exit_rc -eq 3 ]] || fail "watchdog: irb140-rt exited $exit_rc, expected 3 (FAULT)"
-grep -q "final state FAULT: .*0x8130" "$work/rt.log" || fail "watchdog: no FAULT for the drives' SYNC-lost EMCY: $(grep 'final state' "$work/rt.log")"
-echo "watchdog: a 60 ms stop reported as a $longest ms stall; the drives' SYNC watchdog faulted them, FAULT"
-echo "PASS: loop stalls ridden through below the drives' watchdog, FAULT above it, reported both times"
+[[ $exit_rc -eq 3 ]] || fail "SYNC timeout: irb140-rt exited $exit_rc, expected 3 (FAULT)"
+grep -q "final state FAULT: .*0x8100" "$work/rt.log" || fail "SYNC timeout: no FAULT for the drives' SYNC timeout EMCY: $(grep 'final state' "$work/rt.log")"
+echo "SYNC timeout: a 60 ms stop reported as a $longest ms stall; the drives' SYNC timeout faulted them, FAULT"
+echo "PASS: loop stalls ridden through below the drives' SYNC timeout, FAULT above it, reported both times"

@@ -2,14 +2,14 @@
 # CPU stress on the other core (stress-ng --cpu 1 --taskset 1) during a real-time run with the
 # loop pinned to CPU 0 at SCHED_FIFO 80: overruns are counted and reported (output and
 # IRB140_LOOP_STATS), the run ends without a FAULT, the tracking stays within the real-time bound.
-# Usage: fault_stress.sh BUILD SOURCE BUS_PORT LCM_PORT
+# Usage: fault_stress.sh BUILD SOURCE BUS_PORT_A,B,C LCM_PORT
 FAULT_RETRY_ON_STALL=1 . "$(dirname "$0")/fault_lib.sh" "$@"
 command -v stress-ng >/dev/null || skip "stress-ng is not installed (scripts/deps/fuzz.txt)"
 [[ $(nproc) -ge 2 ]] || skip "needs two CPUs"
 stress-ng --cpu 1 --taskset 1 --cpu-method matrixprod --timeout 12s >"$work/stress.log" 2>&1 &
 pids+=($!)
 sleep 0.5
-start_plant plant --watchdog 500
+start_plant plant --sync-timeout 500
 start_rt "$bus" --start --duration 6 --priority 80 --cpu 0 --missing-limit 20
 wait_exit "$rt_pid" 30 || fail "the executive did not stop"
 rc=$exit_rc

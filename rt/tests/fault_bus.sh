@@ -47,11 +47,13 @@ run_once() {
     pids+=("$inject_pid")
     for _ in $(seq 50); do grep -q ready "$work/inject.log" 2>/dev/null && break; sleep 0.05; done
   fi
+  [[ "$expect" != ok ]] && start_listener 120   # the master's control words at the FAULT
   start_plant plant --lockstep
   start_rt "$rt_bus" --lockstep --start --duration $duration --missing-limit $limit
   wait_exit "$rt_pid" 120 || fail "the executive did not stop"
   rc=$exit_rc
   kill -TERM "$plant_pid"; wait "$plant_pid" 2>/dev/null
+  [[ "$expect" != ok ]] && stop_listener
   if [[ -n "$inject" ]]; then
     kill -0 "$inject_pid" 2>/dev/null && { kill -TERM "$inject_pid"; wait "$inject_pid" 2>/dev/null
       inconclusive "the third node had not sent all its frames when the run ended"; }
@@ -108,6 +110,13 @@ else
   reason=$(logval fault_reason)
   [[ "$reason" == *"$expect"* ]] || fail "FAULT for another reason: $reason"
   [[ "$(logval states)" == "INACTIVE>ACTIVE>FAULT"* ]] || fail "lifecycle: $(logval states)"
+  # the reaction: quick stop (6040h = 0x0002) after enable operation on every axis, no torque with it
+  for n in 1 2 3 4 5 6; do
+    line=$(grep "^node $n " "$work/listen.out")
+    [[ "$line" == *"0x000f 0x0002"* ]] || fail "drive $n: no quick stop after operation: $line"
+  done
+  grep -q "nonzero_target_in_quick_stop 0" "$work/listen.out" || fail "torque commanded together with quick stop"
+  echo "quick stop on every axis: $(grep -c '0x000f 0x0002' "$work/listen.out") of 6 drives"
 fi
 case $scenario in
   loss1) is "$frac" ">=" 0.005 && is "$frac" "<=" 0.02 || fail "dropped fraction $frac, asked 0.01" ;;

@@ -67,6 +67,13 @@ void plant_axis_controlword(plant_axis *a)
 {
     irb140_drive_sm *sm = sm_of(a);
     const irb140_drive_state before = sm->state;
+    /* CiA 402 transition 16 (QUICK STOP ACTIVE -> OPERATION ENABLED on enable operation) exists
+       only for 0x605A = 5..8; with 0..4 the drive stops and goes to SWITCH ON DISABLED. The
+       control word is applied every period: without this a quick stop on the master's
+       heartbeat loss (0x6007 = 3) would be undone at once by the last RPDO's 0x000F. */
+    if (before == IRB140_DS_QUICK_STOP_ACTIVE && a->o.quick_stop_option <= 4 &&
+        irb140_drive_command_of(a->o.controlword, sm->last_controlword) == IRB140_DC_ENABLE_OPERATION)
+        return;
     irb140_drive_sm_control(sm, a->o.controlword & IRB140_CW_VALID_MASK); /* illegal: state kept */
     if (sm->state == IRB140_DS_OPERATION_ENABLED && before != IRB140_DS_OPERATION_ENABLED) {
         plant_drives_set_loop(a->d, a->joint, 0, NULL, NULL); /* enabling starts the loops afresh */

@@ -16,7 +16,7 @@ if [[ $mode == lockstep ]]; then
   start_plant plant --lockstep --truth "$work/truth.txt"
   start_rt "$bus" --lockstep --telemetry-every 100
 else
-  start_plant plant --sync-timeout 1000 --truth "$work/truth.txt"
+  start_plant plant --rate 500 --sync-timeout 1000 --truth "$work/truth.txt"
   start_rt "$bus" --priority 80 --missing-limit 50 --rate 500
 fi
 wait_status "state INACTIVE" 10 >/dev/null || fail "the executive did not come up"

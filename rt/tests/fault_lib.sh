@@ -33,7 +33,7 @@ pids=()
 cleanup() {
   for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
   for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
-  rm -rf "$work"
+  if [[ -n "${FAULT_KEEP:-}" ]]; then echo "work kept: $work"; else rm -rf "$work"; fi   # FAULT_KEEP=1: keep the logs
 }
 trap cleanup EXIT
 tests_bin="$build/rt/tests"

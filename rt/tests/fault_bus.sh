@@ -5,10 +5,10 @@
 # user-space bus's injection, udp://G:P?drop=..&delay=..&dup=..&id=..&mask=..&seed=..,
 # docs/can-bus.md), and hostile frames from another node, one after each SYNC (ids the master
 # must ignore, TPDOs of the wrong length, status words that are no CiA 402 state, error frames,
-# error-passive, bus-off). Lockstep makes every count exact: the master's lost / late /
+# error-passive, bus-off, a drive's EMCY). Lockstep makes every count exact: the master's lost / late /
 # duplicate counters must equal what the injection reports it did, the hostile frames counted
 # must equal what the other node sent, FAULT comes exactly at the documented threshold
-# (--missing-limit consecutive cycles of a missing TPDO; error-passive; bus-off), no torque is
+# (--missing-limit consecutive cycles of a missing TPDO; error-passive; bus-off; EMCY), no torque is
 # ever non-finite, and the same seed gives the same run to the last printed digit (same_seed).
 # Usage: fault_bus.sh BUILD SOURCE BUS_PORT_A,B,C LCM_PORT SCENARIO
 . "$(dirname "$0")/fault_lib.sh" "$@"
@@ -34,6 +34,7 @@ case $scenario in
   badvalue)        inject="badvalue 1000 sync" ;;
   errpassive)      inject="errpassive 500 sync"; expect="CAN error-passive" ;;
   busoff)          inject="busoff sync"; expect="CAN bus-off" ;;
+  emcy)            inject="emcy 4 sync"; expect="node 4: EMCY 0x4000" ;;
   *) echo "unknown scenario $scenario"; exit 2 ;;
 esac
 rt_bus=$(bus_specs "${query:+$query&$feedback}")
@@ -88,7 +89,7 @@ if [[ -n "$query" ]]; then
   echo "frames dropped $dropped of $((6 * cycles)) ($frac), delayed $delayed, duplicated $duplicated: counted lost $lost, late $late, duplicates $dups"
 fi
 # the hostile frames counted against what the third node sent
-if [[ -n "$inject" && "$scenario" != busoff ]]; then
+if [[ -n "$inject" && "$scenario" != busoff && "$scenario" != emcy ]]; then
   sent=$(sed -n 's/^fault_inject [a-z]*: sent \([0-9]*\).*/\1/p' "$work/inject.log")
   case $scenario in
     unknown) got=$unknown  # only those the executive's filters let through reach it

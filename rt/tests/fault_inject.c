@@ -15,6 +15,8 @@
  *   fault_inject FILE BUSES errpassive N HZ  error frames on bus A: N-1 error warnings, then one
  *                                            error-passive
  *   fault_inject FILE BUSES busoff [sync]    one bus-off error frame on the last bus
+ *   fault_inject FILE BUSES emcy NODE [sync] one EMCY 0x4000 (temperature, error register
+ *                                            0x09) of NODE on its bus (CiA 301 7.2.7)
  *   fault_inject FILE BUSES listen S         for S s (or until SIGTERM/SIGINT), all buses: per node
  *                                            the distinct control words (6040h) of its RPDO1, the
  *                                            first EMCY (CiA 301), and the SYNC count
@@ -225,6 +227,24 @@ static int send_error(net *n, int busoff, long count, double hz)
     return 0;
 }
 
+/* One EMCY of `node` on its bus, after the 100th SYNC (lockstep) or at once. */
+static int send_emcy(net *n, int node, int sync)
+{
+    const int b = bus_of(n, node);
+    irb140_can_frame f;
+    if (b < 0 || irb140_co_emcy_encode(IRB140_CO_COB_EMCY + (uint32_t)node, IRB140_CO_EMCY_TEMPERATURE,
+                                       IRB140_CO_ER_GENERIC | IRB140_CO_ER_TEMPERATURE, NULL, &f, NULL))
+        return 2;
+    if (sync) {
+        listen_sync_only(n);
+        for (int j = 0; j < 10; ++j)
+            if (pace(n->bus[0], 0, 0, 0)) return 1;
+    }
+    if (irb140_can_send(n->bus[b], &f) != 0) return 1;
+    printf("fault_inject emcy: sent 1 (node %d, 0x%04X)\n", node, IRB140_CO_EMCY_TEMPERATURE);
+    return 0;
+}
+
 typedef struct listen_state {
     uint16_t seq[NODES][MAXSEQ];
     int nseq[NODES];
@@ -323,7 +343,7 @@ int main(int argc, char **argv)
 {
     if (argc < 5) {
         fprintf(stderr, "usage: fault_inject FILE BUSES unknown|baddlc|badvalue|errpassive N HZ|sync"
-                        " | FILE BUSES busoff [sync] | FILE BUSES listen S\n");
+                        " | FILE BUSES busoff [sync] | FILE BUSES emcy NODE [sync] | FILE BUSES listen S\n");
         return 2;
     }
     struct sigaction sa;
@@ -342,6 +362,8 @@ int main(int argc, char **argv)
     }
     if (!strcmp(mode, "busoff")) {
         rc = send_error(&n, 1, 1, argc == 5 && !strcmp(argv[4], "sync") ? 0.0 : 1000);
+    } else if (!strcmp(mode, "emcy") && (argc == 5 || argc == 6)) {
+        rc = send_emcy(&n, atoi(argv[4]), argc == 6 && !strcmp(argv[5], "sync"));
     } else if (!strcmp(mode, "listen") && argc == 5) {
         rc = listen_bus(&n, atof(argv[4]));
     } else if (argc == 6 && (!strcmp(mode, "unknown") || !strcmp(mode, "baddlc") || !strcmp(mode, "badvalue"))) {

@@ -38,10 +38,10 @@ add_test(NAME fault_exec_kill_lockstep COMMAND ${_faults}/fault_exec_kill.sh ${_
 fault_ports(_p 47509)
 add_test(NAME fault_lcm_commands_lockstep COMMAND ${_faults}/fault_lcm_commands.sh ${_args} ${_p} 8004 lockstep)
 # bus faults: TPDOs lost, delayed, duplicated (udp://G:P?... on the master's receive side of
-# every bus), the same seed twice, hostile frames on the buses, error frames and bus-off
+# every bus), the same seed twice, hostile frames on the buses, error frames, bus-off, an EMCY
 set(_port 47512)
 set(_lcm 8020)
-foreach(scenario loss1 loss10 loss10_tolerant delay dup same_seed unknown baddlc badvalue errpassive busoff)
+foreach(scenario loss1 loss10 loss10_tolerant delay dup same_seed unknown baddlc badvalue errpassive busoff emcy)
   fault_ports(_p ${_port})
   add_test(NAME fault_bus_${scenario} COMMAND ${_faults}/fault_bus.sh ${_args} ${_p} ${_lcm} ${scenario})
   list(APPEND _lockstep_tests fault_bus_${scenario})

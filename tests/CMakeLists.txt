@@ -6,7 +6,8 @@ endif()
 # Tests that use the network get their own ports so that ctest -j never mixes them
 # (user-space bus on 239.255.40.1, LCM on 239.255.76.67, all ttl 0):
 #   bus  47100-47199 tools/, 47200-47299 test_can_udpbus, 47300-47399 plant_ode/, 47400-47499 rt/,
-#        47500-47599 rt/tests/faults.cmake, 47600-47699 tools/ident/, 47770-47779 python_can/,
+#        47500-47599 rt/tests/faults.cmake (three buses per test; 47550-47559 test_hostile_udpbus,
+#        47575-47580 rt_drops_root and rt_cpu_placement), 47600-47699 tools/ident/, 47770-47779 python_can/,
 #        47780-47789 test_canopen_sdo; rt/: 47420-47443 the CANopen master (rt_interop_*)
 #   LCM   7700-7899 tools/ and plant_ode/, 7900-7999 rt/, 8000-8099 faults, 8100-8199 tools/ident/
 file(GLOB IRB140_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)

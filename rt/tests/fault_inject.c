@@ -19,7 +19,8 @@
  *                                            0x09) of NODE on its bus (CiA 301 7.2.7)
  *   fault_inject FILE BUSES listen S         for S s (or until SIGTERM/SIGINT), all buses: per node
  *                                            the distinct control words (6040h) of its RPDO1, the
- *                                            first EMCY (CiA 301), and the SYNC count
+ *                                            first EMCY (CiA 301), how long after the drives'
+ *                                            last TPDO1 the first quick stop came, and the SYNC count
  * FILE: an irb140-bus/1 file; BUSES: its buses' specs, comma-separated (as irb140-rt --bus).
  * HZ "sync" instead of a rate: one frame after each SYNC seen on bus A, starting with the
  * 10th, for a lockstep run (busoff: after the 100th); "ready" is printed once listening.
@@ -251,8 +252,9 @@ typedef struct listen_state {
     long commands[NODES], syncs, bad, nonzero_target_in_quick_stop;
     uint16_t emcy[NODES];
     double emcy_after_sync_ms[NODES], last_sync;
+    double last_tpdo, qs_after_tpdo_ms[NODES]; /* the drives' last TPDO1; the first quick stop after it */
     int cw_off, cw_bits, tq_off, tq_bits, rpdo_len;
-    uint32_t rpdo_base;
+    uint32_t rpdo_base, tpdo_base;
 } listen_state;
 
 /* One frame seen by the listener: SYNC, an EMCY of a node, an RPDO1 of a node. */
@@ -271,6 +273,10 @@ static void listen_frame(listen_state *s, const irb140_can_frame *f)
         if (e.code && !s->emcy[i]) s->emcy[i] = e.code;
         return;
     }
+    if (f->id > s->tpdo_base && f->id <= s->tpdo_base + NODES) {
+        s->last_tpdo = now_s();
+        return;
+    }
     if (f->id <= s->rpdo_base || f->id > s->rpdo_base + NODES) return;
     if (f->len != s->rpdo_len) { ++s->bad; return; }
     const int i = (int)(f->id - s->rpdo_base) - 1;
@@ -278,6 +284,9 @@ static void listen_frame(listen_state *s, const irb140_can_frame *f)
     ++s->commands[i];
     if ((cw & 0x0006u) == IRB140_CW_CMD_QUICK_STOP && s->tq_off >= 0 && get_bits(f->data, s->tq_off, s->tq_bits) != 0)
         ++s->nonzero_target_in_quick_stop;
+    if (cw == IRB140_CW_CMD_QUICK_STOP && s->nseq[i] && s->seq[i][s->nseq[i] - 1] == IRB140_CW_CMD_ENABLE_OPERATION &&
+        !s->qs_after_tpdo_ms[i] && s->last_tpdo > 0)
+        s->qs_after_tpdo_ms[i] = (now_s() - s->last_tpdo) * 1e3;
     if (s->nseq[i] == 0 || s->seq[i][s->nseq[i] - 1] != cw) {
         if (s->nseq[i] < MAXSEQ) s->seq[i][s->nseq[i]++] = cw;
         else s->seq[i][MAXSEQ - 1] = cw;
@@ -289,6 +298,7 @@ static int listen_bus(net *n, double seconds)
     static listen_state s;
     const irb140_bus_pdo *r = &n->cfg.drives.rpdo[n->cfg.drives.mode][0];
     s.rpdo_base = r->cob_base;
+    s.tpdo_base = n->cfg.drives.tpdo[0].cob_base;
     s.rpdo_len = pdo_bytes(r);
     s.cw_off = pdo_offset(r, IRB140_402_CONTROLWORD, &s.cw_bits);
     s.tq_off = pdo_offset(r, IRB140_402_TARGET_TORQUE, &s.tq_bits);
@@ -314,6 +324,7 @@ static int listen_bus(net *n, double seconds)
         for (int k = 0; k < s.nseq[i]; ++k) printf(" 0x%04x", s.seq[i][k]);
         printf(" last 0x%04x", s.nseq[i] ? s.seq[i][s.nseq[i] - 1] : 0xffff);
         if (s.emcy[i]) printf(" emcy 0x%04x after_last_sync_ms %.1f", s.emcy[i], s.emcy_after_sync_ms[i]);
+        if (s.qs_after_tpdo_ms[i] > 0) printf(" quick_stop_after_last_tpdo_ms %.1f", s.qs_after_tpdo_ms[i]);
         printf("\n");
     }
     fflush(stdout);

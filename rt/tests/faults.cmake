@@ -69,6 +69,8 @@ fault_ports(_p 47569)
 fault_rt(fault_lcm_commands ${_faults}/fault_lcm_commands.sh ${_args} ${_p} 8041 realtime)
 fault_ports(_p 47572)
 fault_rt(fault_loop_stall ${_faults}/fault_stall.sh ${_args} ${_p} 8042)
+fault_ports(_p 47581)
+fault_rt(fault_heartbeat_loss ${_faults}/fault_heartbeat_loss.sh ${_args} ${_p} 8043)
 set_tests_properties(${_rt_tests} PROPERTIES RUN_SERIAL TRUE TIMEOUT 240 PASS_REGULAR_EXPRESSION "PASS"
   FAIL_REGULAR_EXPRESSION "FAIL:" SKIP_RETURN_CODE 77 LABELS "realtime;fault")
 include(${PROJECT_SOURCE_DIR}/tests/vm/vm.cmake)

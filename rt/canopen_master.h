@@ -36,6 +36,8 @@ typedef struct rt_co_node {
     int tpdo_countdown[IRB140_BUS_MAX_PDO]; /* SYNCs to the next TPDO (-1: waits for its sync start) */
     int tpdo_due[IRB140_BUS_MAX_PDO];       /* expected after this cycle's SYNC */
     int tpdo_got[IRB140_BUS_MAX_PDO];
+    double q_prev;              /* rad: the position measured the cycle before (q̇ between TPDOs) */
+    int q_prev_valid;
 } rt_co_node;
 
 typedef struct rt_co_master {

@@ -303,6 +303,17 @@ static int maps(const rt_pdo_map *p, uint16_t index)
     return 0;
 }
 
+/* q̇ in a cycle without its TPDO (one sent every n-th SYNC, staggered, or lost): the trapezoid
+   rule on two consecutive measured positions, q_k − q_{k−1} = dt·(q̇_{k−1} + q̇_k)/2, exact at
+   constant acceleration (the last q̇ used as is, up to n − 1 cycles old, costs CTC 70 µm of
+   TCP error on the thesis program with q̇ every 2nd SYNC); without two positions, the last. */
+static void estimate_velocity(rt_drive_bus_joint *j, rt_co_node *n, int q_fresh, int qd_fresh, double dt)
+{
+    if (!qd_fresh && q_fresh && n->q_prev_valid && j->ever) j->qd = 2.0 * (j->q - n->q_prev) / dt - j->qd;
+    n->q_prev = j->q;
+    n->q_prev_valid = q_fresh;
+}
+
 /* Heartbeat deadlines; then each joint's freshness as drive_bus.c counts it. */
 static int account(rt_drive_bus *db)
 {
@@ -319,16 +330,19 @@ static int account(rt_drive_bus *db)
     for (int i = 0; i < db->dof; ++i) {
         const rt_co_node *n = &m->node[i];
         rt_drive_bus_joint *j = &db->joint[i];
-        int complete = 1;
+        int complete = 1, q_fresh = 0, qd_fresh = 0;
         for (int k = 0; k < n->tpdo_count; ++k) {
             if (!n->tpdo_due[k]) continue;
             if (!n->tpdo_got[k]) {
                 complete = 0;
                 db->count.frames_lost++;
             }
-            /* a lost velocity TPDO leaves a fresh position as measured */
-            if (maps(&n->tpdo[k], IRB140_402_POSITION_ACTUAL)) j->position_age = n->tpdo_got[k] ? 0 : j->position_age + 1;
+            if (maps(&n->tpdo[k], IRB140_402_POSITION_ACTUAL)) q_fresh = n->tpdo_got[k];
+            if (maps(&n->tpdo[k], IRB140_402_VELOCITY_ACTUAL)) qd_fresh = n->tpdo_got[k];
         }
+        /* a lost velocity TPDO leaves a fresh position as measured */
+        j->position_age = q_fresh ? 0 : j->position_age + 1;
+        estimate_velocity(j, &m->node[i], q_fresh, qd_fresh, (double)m->period_ns * 1e-9);
         j->fresh = complete;
         if (complete) {
             j->missing = 0;

@@ -22,6 +22,22 @@ static void arm_with_drives(irb140_model *m)
     assert_int_equal(irb140_model_finalize(m, NULL), 0);
 }
 
+/* A model with drive terms, its workspace, every feed-forward term, no lag, a fresh state. */
+typedef struct fixture {
+    irb140_model m;
+    irb140_data d;
+    irb140_feedforward_config cfg;
+    irb140_feedforward_state st;
+} fixture;
+
+static void fixture_init(fixture *f)
+{
+    arm_with_drives(&f->m);
+    irb140_data_init(&f->d);
+    irb140_feedforward_config_default(&f->cfg, &f->m);
+    irb140_feedforward_reset(&f->st);
+}
+
 static irb140_reference moving(void)
 {
     irb140_reference r;
@@ -37,34 +53,28 @@ static irb140_reference moving(void)
 static void test_terms_against_rnea(void **state)
 {
     (void)state;
-    irb140_model m;
-    arm_with_drives(&m);
-    irb140_data d;
-    irb140_data_init(&d);
+    fixture f;
+    fixture_init(&f);
     const irb140_reference r = moving();
     double want[6], got[6];
-    irb140_feedforward_config cfg;
-    irb140_feedforward_state st;
-    irb140_feedforward_config_default(&cfg, &m);
-    irb140_feedforward_reset(&st);
-    assert_int_equal(irb140_feedforward_step(&cfg, &st, &m, &d, &r, 1e-3, got), 0); /* no lag set: none led */
-    assert_int_equal(irb140_rnea(&m, &d, r.q, r.qd, r.qdd, want), 0);
+    assert_int_equal(irb140_feedforward_step(&f.cfg, &f.st, &f.m, &f.d, &r, 1e-3, got), 0); /* no lag set: none led */
+    assert_int_equal(irb140_rnea(&f.m, &f.d, r.q, r.qd, r.qdd, want), 0);
     for (int i = 0; i < 6; ++i) assert_near(got[i], want[i], 1e-12);
 
     irb140_rnea_options opt;
     memset(&opt, 0, sizeof opt);
     opt.no_friction = 1;
-    cfg.terms = IRB140_FF_RIGID_BODY;
-    assert_int_equal(irb140_feedforward_step(&cfg, &st, &m, &d, &r, 1e-3, got), 0);
-    assert_int_equal(irb140_rnea_ext(&m, &d, r.q, r.qd, r.qdd, &opt, want), 0);
+    f.cfg.terms = IRB140_FF_RIGID_BODY;
+    assert_int_equal(irb140_feedforward_step(&f.cfg, &f.st, &f.m, &f.d, &r, 1e-3, got), 0);
+    assert_int_equal(irb140_rnea_ext(&f.m, &f.d, r.q, r.qd, r.qdd, &opt, want), 0);
     for (int i = 0; i < 6; ++i) assert_near(got[i], want[i], 1e-12);
 
-    cfg.terms = IRB140_FF_FRICTION;
-    assert_int_equal(irb140_feedforward_step(&cfg, &st, &m, &d, &r, 1e-3, got), 0);
-    for (int i = 0; i < 6; ++i) assert_near(got[i], m.link[i].viscous * r.qd[i] + m.link[i].coulomb * (r.qd[i] > 0 ? 1 : -1), 1e-12);
+    f.cfg.terms = IRB140_FF_FRICTION;
+    assert_int_equal(irb140_feedforward_step(&f.cfg, &f.st, &f.m, &f.d, &r, 1e-3, got), 0);
+    for (int i = 0; i < 6; ++i) assert_near(got[i], f.m.link[i].viscous * r.qd[i] + f.m.link[i].coulomb * (r.qd[i] > 0 ? 1 : -1), 1e-12);
 
-    cfg.terms = 0;
-    assert_int_equal(irb140_feedforward_step(&cfg, &st, &m, &d, &r, 1e-3, got), 0);
+    f.cfg.terms = 0;
+    assert_int_equal(irb140_feedforward_step(&f.cfg, &f.st, &f.m, &f.d, &r, 1e-3, got), 0);
     for (int i = 0; i < 6; ++i) assert_true(got[i] == 0.0);
 }
 
@@ -79,16 +89,10 @@ static double lag_step(double y, double u, double T, double dt)
    is τ_id(t) to O(dt²/T_c) with the lead, and T_c·dτ_id/dt behind without it. */
 static double worst_lag_error(unsigned terms, double *slope_out)
 {
-    irb140_model m;
-    arm_with_drives(&m);
-    irb140_data d;
-    irb140_data_init(&d);
-    irb140_feedforward_config cfg;
-    irb140_feedforward_state st;
-    irb140_feedforward_config_default(&cfg, &m);
-    cfg.terms = terms;
-    for (int i = 0; i < 6; ++i) cfg.lag[i] = 2e-4;
-    irb140_feedforward_reset(&st);
+    fixture f;
+    fixture_init(&f);
+    f.cfg.terms = terms;
+    for (int i = 0; i < 6; ++i) f.cfg.lag[i] = 2e-4;
     const double dt = 1e-5;
     double y[6] = {0}, worst = 0, prev_id = 0, slope = 0;
     irb140_reference r;
@@ -97,10 +101,10 @@ static double worst_lag_error(unsigned terms, double *slope_out)
         const double t = k * dt;
         for (int i = 0; i < 6; ++i) r.qdd[i] = 3.0 * (t + 0.5 * dt);
         double u[6], id[6];
-        assert_int_equal(irb140_feedforward_step(&cfg, &st, &m, &d, &r, dt, u), 0);
-        assert_int_equal(irb140_rnea(&m, &d, r.q, r.qd, r.qdd, id), 0);
+        assert_int_equal(irb140_feedforward_step(&f.cfg, &f.st, &f.m, &f.d, &r, dt, u), 0);
+        assert_int_equal(irb140_rnea(&f.m, &f.d, r.q, r.qd, r.qdd, id), 0);
         /* u is applied over [t, t + dt]; compare the lag's output at its end with τ_id there */
-        for (int i = 0; i < 6; ++i) y[i] = k == 0 ? id[i] : lag_step(y[i], u[i], cfg.lag[i], dt);
+        for (int i = 0; i < 6; ++i) y[i] = k == 0 ? id[i] : lag_step(y[i], u[i], f.cfg.lag[i], dt);
         if (k > 200) {
             const double err = fabs(y[0] - (id[0] + 0.5 * (id[0] - prev_id))); /* τ_id(t + dt) */
             if (err > worst) worst = err;
@@ -127,27 +131,21 @@ static void test_lag_lead(void **state)
 static void test_bad_input(void **state)
 {
     (void)state;
-    irb140_model m;
-    arm_with_drives(&m);
-    irb140_data d;
-    irb140_data_init(&d);
-    irb140_feedforward_config cfg;
-    irb140_feedforward_state st;
-    irb140_feedforward_config_default(&cfg, &m);
-    irb140_feedforward_reset(&st);
+    fixture f;
+    fixture_init(&f);
     irb140_reference r = moving();
     double tau[6] = {7, 7, 7, 7, 7, 7};
     r.qdd[2] = NAN;
-    assert_int_equal(irb140_feedforward_step(&cfg, &st, &m, &d, &r, 1e-3, tau), IRB140_E_NONFINITE);
+    assert_int_equal(irb140_feedforward_step(&f.cfg, &f.st, &f.m, &f.d, &r, 1e-3, tau), IRB140_E_NONFINITE);
     r = moving();
-    cfg.lag[4] = -1e-4;
-    assert_int_equal(irb140_feedforward_step(&cfg, &st, &m, &d, &r, 1e-3, tau), IRB140_E_INVAL);
-    cfg.lag[4] = 0;
-    assert_int_equal(irb140_feedforward_step(&cfg, &st, &m, &d, &r, 0.0, tau), IRB140_E_INVAL);
-    cfg.dof = 5;
-    assert_int_equal(irb140_feedforward_step(&cfg, &st, &m, &d, &r, 1e-3, tau), IRB140_E_INVAL);
+    f.cfg.lag[4] = -1e-4;
+    assert_int_equal(irb140_feedforward_step(&f.cfg, &f.st, &f.m, &f.d, &r, 1e-3, tau), IRB140_E_INVAL);
+    f.cfg.lag[4] = 0;
+    assert_int_equal(irb140_feedforward_step(&f.cfg, &f.st, &f.m, &f.d, &r, 0.0, tau), IRB140_E_INVAL);
+    f.cfg.dof = 5;
+    assert_int_equal(irb140_feedforward_step(&f.cfg, &f.st, &f.m, &f.d, &r, 1e-3, tau), IRB140_E_INVAL);
     for (int i = 0; i < 6; ++i) assert_true(tau[i] == 7.0);
-    assert_int_equal(irb140_feedforward_step(NULL, &st, &m, &d, &r, 1e-3, tau), IRB140_E_INVAL);
+    assert_int_equal(irb140_feedforward_step(NULL, &f.st, &f.m, &f.d, &r, 1e-3, tau), IRB140_E_INVAL);
 }
 
 static void test_terms_parse(void **state)
